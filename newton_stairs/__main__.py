@@ -1,0 +1,5 @@
+import sys
+
+from newton_stairs.cli import main
+
+sys.exit(main())

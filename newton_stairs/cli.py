@@ -1,0 +1,152 @@
+"""The ``newton-stairs`` command line (tyro).
+
+    newton-stairs demo                         # build the scene, short CPU rollout, print what happened
+    newton-stairs assets check FILE...         # every problem of each USD file at once (exit 2) or a summary
+    newton-stairs assets author all            # re-author every committed USD file under usd_assets/
+    newton-stairs assets author wheeled-biped --out my.usda --robot.thigh-length 0.25
+    newton-stairs assets author stairs --out s.usda --riser-height 0.18 --descent
+
+Bad values give a one-line ``error: --flag ...`` on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated, Literal
+
+import tyro
+from tyro.extras import SubcommandApp
+
+from newton_stairs.authoring.robots import ROBOT_PRESETS, BipedParams, WheeledBipedParams
+from newton_stairs.authoring.stairs import STAIRS_PRESETS, StairsParams
+from newton_stairs.config import USD_ASSETS, ConfigError
+
+app = SubcommandApp()
+assets_app = SubcommandApp()
+author_app = SubcommandApp()
+app.command(assets_app, name="assets", help="Check and author USD robots and stairs.")
+assets_app.command(author_app, name="author", help="Author USD robots and stairs from parameters.")
+
+
+@app.command(name="demo")
+def demo(
+    num_worlds: int = 4,
+    seconds: float = 4.0,
+    speed: float = 0.6,
+    riser_heights: tuple[float, ...] = (0.05, 0.10, 0.15, 0.20),
+    device: str | None = None,
+) -> int:
+    """Builds wheeled-biped worlds in front of stairs and drives them into the first riser (CPU-sized).
+
+    Args:
+        num_worlds: Parallel worlds; riser heights are assigned round-robin.
+        seconds: Simulated time [s].
+        speed: Commanded forward speed of the scripted balance controller [m/s].
+        riser_heights: Riser heights of the staircases [m].
+        device: Warp device ("cpu", "cuda:0"); default: Warp's preferred device.
+    """
+    from newton_stairs.demo import format_results, run_rollout
+
+    results, timing = run_rollout(num_worlds, seconds, speed, riser_heights, device=device)
+    print(format_results(results, timing, speed))
+    return 0
+
+
+@assets_app.command(name="check")
+def assets_check(
+    files: tyro.conf.Positional[tuple[Path, ...]],
+    kind: Literal["wheeled_biped", "biped", "stairs"] | None = None,
+) -> int:
+    """Checks USD files; prints every problem at once (exit 2) or a one-line summary per file (exit 0).
+
+    Args:
+        files: USD files to check.
+        kind: What the files hold, when their default prim does not say (customData newton_stairs:kind).
+    """
+    from newton_stairs.assets import check_file
+
+    failed = False
+    for path in files:
+        report = check_file(path, kind)
+        if report.ok:
+            print(f"ok {path}: {report.summary}")
+        else:
+            failed = True
+            print(f"{path}: {len(report.problems)} problem(s)", file=sys.stderr)
+            for problem in report.problems:
+                print(f"  - {problem}", file=sys.stderr)
+    return 2 if failed else 0
+
+
+def _author_robot(params, out: Path) -> int:
+    from newton_stairs.assets import check_file
+    from newton_stairs.authoring.robots import author_robot
+
+    author_robot(params, out)
+    report = check_file(out)
+    if not report.ok:
+        print(f"wrote {out}, which has {len(report.problems)} problem(s):", file=sys.stderr)
+        for problem in report.problems:
+            print(f"  - {problem}", file=sys.stderr)
+        return 2
+    print(f"wrote {out}: {report.summary}")
+    return 0
+
+
+@author_app.command(name="wheeled-biped")
+def author_wheeled_biped(
+    robot: WheeledBipedParams, out: Path = USD_ASSETS / "wheeled_biped" / "wheeled_biped.usda"
+) -> int:
+    """Authors the 2-wheel-2-leg biped (8 DoF) from parameters, then checks the file."""
+    return _author_robot(robot, out)
+
+
+@author_app.command(name="biped")
+def author_biped(robot: BipedParams, out: Path = USD_ASSETS / "biped" / "biped.usda") -> int:
+    """Authors the legged biped (10 DoF) from parameters, then checks the file."""
+    return _author_robot(robot, out)
+
+
+@author_app.command(name="stairs")
+def author_stairs_cmd(
+    params: Annotated[StairsParams, tyro.conf.OmitArgPrefixes], out: Path = USD_ASSETS / "stairs" / "stairs.usda"
+) -> int:
+    """Authors a staircase (or a single step with --num-steps 1) from parameters."""
+    from newton_stairs.authoring.stairs import author_stairs
+
+    author_stairs(params, out)
+    print(f"wrote {out}")
+    return 0
+
+
+@author_app.command(name="all")
+def author_all(root: Path = USD_ASSETS) -> int:
+    """Re-authors every committed robot and stairs file under ``root`` from its preset."""
+    from newton_stairs.authoring.robots import author_robot
+    from newton_stairs.authoring.stairs import author_stairs
+
+    for rel, params in ROBOT_PRESETS.items():
+        author_robot(params, root / rel)
+        print(f"wrote {root / rel}")
+    for rel, params in STAIRS_PRESETS.items():
+        author_stairs(params, root / rel)
+        print(f"wrote {root / rel}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``newton-stairs`` console script; returns the exit code."""
+    import warp as wp
+
+    wp.config.log_level = wp.LOG_WARNING  # no banner or compile log on stdout: the output is the report
+    try:
+        code = app.cli(prog="newton-stairs", args=argv)
+    except ConfigError as err:
+        print(f"error: --{err.field.replace('_', '-')} {err.message}", file=sys.stderr)
+        return 2
+    return int(code or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,103 @@
+"""The README's main job (until a trained policy ships): a short CPU rollout of the wheeled biped.
+
+Builds ``num_worlds`` worlds of the wheeled biped in front of staircases of different riser heights,
+balances every robot with the scripted wheel controller (:mod:`newton_stairs.scripted`, legs held in
+their default pose) and drives it at ``speed`` into the first riser. It prints, per world, what
+happened: distance covered, largest tilt, whether the robot stayed upright, and the wheel contact
+force at the first riser impact, the signal the contact-guided gate is built on. Without a policy the
+legs never lift, so no world is expected to climb: that is the learner's job.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from newton_stairs.config import RobotCfg, SimCfg, check
+
+UPRIGHT_TILT = 0.6
+"""A base pitch above this [rad] (~34 deg) counts as fallen."""
+
+
+@dataclass(frozen=True)
+class DemoResult:
+    riser_height: float
+    distance: float
+    max_tilt: float
+    upright: bool
+    impact_force: tuple[float, float, float] | None
+    """Wheel contact force [N] at the first step whose horizontal part exceeds half the robot weight."""
+    impact_time: float | None
+
+
+def run_rollout(
+    num_worlds: int = 4,
+    seconds: float = 4.0,
+    speed: float = 0.6,
+    riser_heights: tuple[float, ...] = (0.05, 0.10, 0.15, 0.20),
+    approach: float = 1.0,
+    device: str | None = None,
+) -> tuple[list[DemoResult], dict[str, float]]:
+    """Runs the scripted rollout; returns one result per world and timings [s] / throughput."""
+    check(num_worlds > 0, "num_worlds", f"must be > 0, got {num_worlds}")
+    check(seconds > 0, "seconds", f"must be > 0, got {seconds}")
+    check(len(riser_heights) > 0, "riser_heights", "must list at least one height")
+    from newton_stairs.authoring.stairs import StairsParams
+    from newton_stairs.scene import Scene
+    from newton_stairs.scripted import WheelBalanceController, base_pitch
+
+    heights = [riser_heights[i % len(riser_heights)] for i in range(num_worlds)]
+    stairs = [StairsParams(riser_height=h, approach_length=approach) for h in sorted(heights)]
+    heights = sorted(heights)
+    t0 = time.perf_counter()
+    scene = Scene(RobotCfg("wheeled_biped"), stairs, num_worlds, device, SimCfg())
+    build = time.perf_counter() - t0
+    ctrl = WheelBalanceController(scene, v_cmd=speed)
+    steps = int(round(seconds / scene.sim.control_dt))
+    weight = scene.robot.total_mass * 9.81
+    coords = scene.model.joint_coord_count // num_worlds
+    max_tilt = np.zeros(num_worlds)
+    impact: list[tuple | None] = [None] * num_worlds
+    impact_t: list[float | None] = [None] * num_worlds
+    t1 = time.perf_counter()
+    for k in range(steps):
+        ctrl.apply()
+        scene.step()
+        q = scene.state_0.joint_q.numpy().reshape(num_worlds, coords)
+        max_tilt = np.maximum(max_tilt, np.abs(base_pitch(q[:, 3:7])))
+        forces = scene.contact_forces.numpy()
+        f_xy = np.linalg.norm(forces[..., :2], axis=-1)
+        for w in range(num_worlds):
+            if impact[w] is None and f_xy[w].max() > 0.5 * weight:
+                impact[w] = tuple(float(v) for v in forces[w, int(np.argmax(f_xy[w]))])
+                impact_t[w] = (k + 1) * scene.sim.control_dt
+    rollout = time.perf_counter() - t1
+    q = scene.state_0.joint_q.numpy().reshape(num_worlds, coords)
+    results = [
+        DemoResult(h, float(q[w, 0]), float(max_tilt[w]), bool(max_tilt[w] < UPRIGHT_TILT), impact[w], impact_t[w])
+        for w, h in enumerate(heights)
+    ]
+    timing = {"build_s": build, "rollout_s": rollout, "env_steps_per_s": steps * num_worlds / rollout}
+    return results, timing
+
+
+def format_results(results: list[DemoResult], timing: dict[str, float], speed: float) -> str:
+    lines = [
+        f"wheeled biped, scripted balance controller at {speed:.2f} m/s (legs held; no policy yet)",
+        "| world | riser [m] | distance [m] | max tilt [rad] | upright | riser impact force [N] (x, y, z) | at [s] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for w, r in enumerate(results):
+        force = "none" if r.impact_force is None else "(" + ", ".join(f"{v:.0f}" for v in r.impact_force) + ")"
+        at = "-" if r.impact_time is None else f"{r.impact_time:.2f}"
+        lines.append(
+            f"| {w} | {r.riser_height:.2f} | {r.distance:.2f} | {r.max_tilt:.2f} | {'yes' if r.upright else 'no'} "
+            f"| {force} | {at} |"
+        )
+    lines.append(
+        f"build {timing['build_s']:.1f} s, rollout {timing['rollout_s']:.1f} s, "
+        f"{timing['env_steps_per_s']:.0f} env-steps/s (scripted controller reads the state every step)"
+    )
+    return "\n".join(lines)

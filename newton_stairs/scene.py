@@ -1,0 +1,161 @@
+"""N worlds of robot + stairs in Newton: build, finalize, SolverMuJoCo, wheel contact sensing, graph capture.
+
+Every world holds one robot and one staircase at the same origin; Newton keeps worlds from colliding
+with each other, so no spacing is needed (NEWTON_NOTES.md). Worlds whose stairs share parameters are
+replicated in one batched call per group.
+
+Contact forces on the wheels (wheeled biped) or feet (biped) come from Newton's ``SensorContact`` fed
+by SolverMuJoCo's ``CONTACT_F`` observable (MuJoCo's own contacts; the CollisionPipeline only provides
+the contact storage): ``scene.contact_forces`` is a ``(world_count, 2)`` array of ``wp.vec3`` [N] in
+world frame, left first, updated once per control step (after the last substep) inside the captured
+graph.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from newton_stairs.assets import RobotInfo, load_robot
+from newton_stairs.authoring.stairs import StairsParams, author_stairs
+from newton_stairs.config import RobotCfg, SimCfg
+
+CONTACT_SHAPES = {"wheeled_biped": "*_wheel_link/*", "biped": "*_foot_link/*"}
+"""Shapes whose contact forces the scene senses, per robot kind (two per robot, left first)."""
+
+
+@dataclass
+class BuildTimes:
+    """Wall times of scene construction [s]."""
+
+    builder: float
+    finalize: float
+    solver: float
+    capture: float
+
+
+class Scene:
+    """A finalized Newton model of ``world_count`` worlds with its solver, states and control.
+
+    ``step()`` advances one control step (``sim.decimation`` substeps of ``sim.physics_dt``); with
+    ``sim.use_graph`` the substeps (and the contact sensor update) replay from a captured graph.
+    """
+
+    def __init__(
+        self,
+        robot: RobotCfg,
+        stairs: StairsParams | Sequence[StairsParams] | None,
+        world_count: int,
+        device: str | None = None,
+        sim: SimCfg | None = None,
+    ):
+        import newton
+        import warp as wp
+
+        if world_count < 1:
+            raise ValueError(f"world_count must be >= 1, got {world_count}")
+        if stairs is None or isinstance(stairs, StairsParams):
+            stairs = [stairs] * world_count
+        if len(stairs) != world_count:
+            raise ValueError(f"stairs: expected one StairsParams per world ({world_count}), got {len(stairs)}")
+        self.sim = sim or SimCfg()
+        self.device = wp.get_device(device)
+        self.world_count = world_count
+        self.stairs = tuple(stairs)
+
+        t0 = time.perf_counter()
+        robot_builder = newton.ModelBuilder()
+        self.robot: RobotInfo = load_robot(
+            robot_builder, robot.resolved_usd_path, robot.kind, floating=not robot.fixed_base
+        )
+        if not robot.fixed_base:
+            spawn_z = self.robot.standing_base_height + robot.spawn_height_margin
+            robot_builder.joint_q[0:7] = [0.0, 0.0, spawn_z, 0.0, 0.0, 0.0, 1.0]
+
+        builder = newton.ModelBuilder()
+        for params, group in itertools.groupby(self.stairs):
+            count = len(list(group))
+            world = newton.ModelBuilder()
+            world.add_builder(robot_builder)
+            if params is None:
+                world.add_ground_plane()
+            else:
+                world.add_usd(author_stairs(params))
+            builder.replicate(world, count)
+        t1 = time.perf_counter()
+        self.model = builder.finalize(device=self.device)
+        t2 = time.perf_counter()
+
+        s = self.sim
+        self.solver = newton.solvers.SolverMuJoCo(
+            self.model,
+            iterations=s.iterations,
+            ls_iterations=s.ls_iterations,
+            enable_multiccd=s.enable_multiccd,
+            nconmax=s.nconmax,
+            njmax=s.njmax,
+            use_mujoco_contacts=True,
+        )
+        self.state_0 = self.model.state()
+        self.state_1 = self.model.state()
+        self.control = self.model.control()
+        newton.eval_fk(self.model, self.model.joint_q, self.model.joint_qd, self.state_0)
+
+        pipeline = newton.CollisionPipeline(
+            self.model, rigid_contact_max=self.solver.get_max_contact_count(), soft_contact_max=0
+        )
+        self.contacts = pipeline.contacts()
+        self.sensor = newton.sensors.SensorContact(
+            self.model,
+            sensing_shapes=CONTACT_SHAPES[self.robot.kind],
+            request_contact_attributes=False,
+        )
+        self.observables = self.solver.observables(kinds=self.sensor.solver_observable_kinds, contacts=self.contacts)
+        t3 = time.perf_counter()
+        self.graph = None
+        if s.use_graph:
+            self._simulate()  # warm-up outside the capture compiles every kernel first
+            with wp.ScopedCapture(device=self.device) as capture:
+                self._simulate()
+            self.graph = capture.graph
+            self.reset_state()
+        t4 = time.perf_counter()
+        self.build_times = BuildTimes(t1 - t0, t2 - t1, t3 - t2, t4 - t3)
+
+    # ----------------------------------------------------------------------------------------------
+    @property
+    def contact_forces(self):
+        """Contact force on each wheel (wheeled biped) or foot (biped) [N], world frame, ``(world_count, 2)``
+        vec3, left first; a view of the sensor's buffer, valid after :meth:`step`."""
+        return self.sensor.total_force.reshape((self.world_count, 2))
+
+    def reset_state(self) -> None:
+        """All worlds back to the model's initial joint state (spawn pose, default joint angles)."""
+        import newton
+
+        self.state_0.joint_q.assign(self.model.joint_q)
+        self.state_0.joint_qd.assign(self.model.joint_qd)
+        newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
+
+    def _simulate(self) -> None:
+        dt = self.sim.physics_dt
+        for _ in range(self.sim.decimation):
+            self.solver.step(self.state_0, self.state_1, self.control, self.contacts, dt, observables=self.observables)
+            self.state_0, self.state_1 = self.state_1, self.state_0
+        if self.sim.decimation % 2:
+            # An odd substep count leaves the result in the other buffer; copy so every replay of the
+            # graph reads and writes the same arrays.
+            self.state_1.assign(self.state_0)
+            self.state_0, self.state_1 = self.state_1, self.state_0
+        self.sensor.update(self.state_0, self.contacts, observables=self.observables)
+
+    def step(self) -> None:
+        """Advances one control step; no host synchronisation."""
+        import warp as wp
+
+        if self.graph is not None:
+            wp.capture_launch(self.graph)
+        else:
+            self._simulate()

@@ -1,0 +1,44 @@
+"""Configuration dataclasses validate their fields and name them in the error."""
+
+import subprocess
+import sys
+
+import pytest
+
+from newton_stairs.config import ConfigError, RobotCfg, SimCfg
+
+
+def test_sim_defaults_are_200hz_physics_50hz_control():
+    sim = SimCfg()
+    assert sim.physics_dt == pytest.approx(0.005) and sim.control_dt == pytest.approx(0.02)
+    assert sim.decimation == 4
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"physics_dt": 0.0}, "sim.physics_dt"),
+        ({"control_dt": -1.0}, "sim.control_dt"),
+        ({"control_dt": 0.012}, "sim.control_dt"),
+        ({"control_dt": 0.001}, "sim.control_dt"),
+        ({"iterations": 0}, "sim.iterations"),
+    ],
+)
+def test_invalid_sim_values_name_the_field(kwargs, field):
+    with pytest.raises(ConfigError) as err:
+        SimCfg(**kwargs)
+    assert err.value.field == field
+    assert str(err.value).startswith(field)
+
+
+def test_robot_cfg_resolves_committed_assets():
+    assert RobotCfg("biped").resolved_usd_path.name == "biped.usda"
+    assert RobotCfg("wheeled_biped").resolved_usd_path.is_file()
+
+
+def test_import_is_cheap():
+    """Importing the package and its config must not import warp, newton or pxr."""
+    heavy = "{'warp', 'newton', 'pxr', 'torch'}"
+    code = f"import sys, newton_stairs, newton_stairs.config; print(sorted({heavy} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
