@@ -1,0 +1,349 @@
+"""metrics: non-finite detection, falls, stair success flags and cost of transport (eq. 10) vs NumPy."""
+
+import math
+
+import numpy as np
+import pytest
+import warp as wp
+
+from newton_stairs.kernels.metrics import (
+    accumulate_joint_energy,
+    compute_cost_of_transport,
+    compute_fall,
+    detect_nonfinite,
+    reset_episode_metrics,
+    update_stair_progress,
+)
+
+pytestmark = pytest.mark.usefixtures("warp_mode")
+
+WORLD_COUNTS = (1, 7, 1024)
+MAX_TILT = 0.8  # rad
+MIN_HEIGHT = 0.25  # m
+
+
+def i32(values, device):
+    return wp.array(np.asarray(values, np.int32), dtype=wp.int32, device=device)
+
+
+def f32(values, device):
+    return wp.array(np.asarray(values, np.float32), dtype=wp.float32, device=device)
+
+
+def poses_on(device, pose):
+    return wp.array(np.asarray(pose, np.float32), dtype=wp.transform, device=device)
+
+
+def reference_upright(npref, pose, terrain_z):
+    gravity_b = npref.rotate_inv(pose[:, 3:], np.tile([0.0, 0.0, -1.0], (len(pose), 1)))
+    height = pose[:, 2].astype(np.float64) - terrain_z
+    return (-gravity_b[:, 2] >= math.cos(MAX_TILT)) & (height >= MIN_HEIGHT)
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_detect_nonfinite(device, npref, world_count, world_mask):
+    """Each of the four inputs poisoned (NaN or inf) in its own worlds flags exactly those worlds."""
+    rng = np.random.default_rng(world_count)
+    pose = npref.random_poses(rng, world_count)
+    vel = rng.normal(size=(world_count, 6)).astype(np.float32)
+    q = rng.normal(size=(world_count, 15)).astype(np.float32)
+    qd = rng.normal(size=(world_count, 14)).astype(np.float32)
+    want = np.zeros(world_count, np.int32)
+    for k, world in enumerate(rng.choice(world_count, size=min(world_count, 8), replace=False)):
+        target = (pose, vel, q, qd)[k % 4]
+        target[world, rng.integers(target.shape[1])] = np.nan if k % 2 == 0 else -np.inf
+        want[world] = 1
+    mask_np, mask = world_mask(world_count, device)
+    out = i32(np.full(world_count, -7), device)
+    detect_nonfinite(
+        poses_on(device, pose),
+        wp.array(vel, dtype=wp.spatial_vector, device=device),
+        f32(q, device),
+        f32(qd, device),
+        out,
+        mask=mask,
+    )
+    got = out.numpy()
+    np.testing.assert_array_equal(got[mask_np != 0], want[mask_np != 0])
+    np.testing.assert_array_equal(got[mask_np == 0], -7)
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_fall_matches_reference(device, npref, world_count, world_mask):
+    rng = np.random.default_rng(10 + world_count)
+    pose = npref.random_poses(rng, world_count, low=(0, 0, 0.0), high=(1, 1, 0.8), max_tilt=1.2)
+    terrain_z = rng.uniform(0.0, 0.3, world_count).astype(np.float32)
+    forbidden = rng.normal(0.0, 1.0, (world_count, 3, 3)) * (rng.random((world_count, 3, 1)) < 0.1) * 20
+    mask_np, mask = world_mask(world_count, device)
+    out = i32(np.full(world_count, -7), device)
+    compute_fall(
+        poses_on(device, pose),
+        f32(terrain_z, device),
+        out,
+        max_tilt=MAX_TILT,
+        min_base_height=MIN_HEIGHT,
+        forbidden_forces=wp.array(forbidden.astype(np.float32), dtype=wp.vec3, device=device),
+        contact_threshold=1.0,
+        mask=mask,
+    )
+    want = ~reference_upright(npref, pose, terrain_z) | (np.linalg.norm(forbidden, axis=-1) > 1.0).any(axis=1)
+    got = out.numpy()
+    np.testing.assert_array_equal(got[mask_np != 0], want[mask_np != 0].astype(np.int32))
+    np.testing.assert_array_equal(got[mask_np == 0], -7)
+
+
+def test_fall_hand_cases(device, npref):
+    """Upright at 0.5 m: standing. Tilt 0.7 rad (< 0.8): standing; 0.9 rad: fallen. 0.2 m above a
+    0.3 m tread (z = 0.5): fallen. NaN pose: fallen. Forbidden contact of 5 N (> 1 N): fallen."""
+    quats = npref.quat_from_rpy([0, 0.7, 0.9, 0, 0, 0], [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0])
+    pose = np.concatenate([np.tile([0.0, 0.0, 0.5], (6, 1)), quats], 1).astype(np.float32)
+    pose[4] = np.nan
+    terrain_z = np.array([0, 0, 0, 0.3, 0, 0], np.float32)
+    forbidden = np.zeros((6, 1, 3), np.float32)
+    forbidden[5, 0] = [3.0, 0.0, 4.0]
+    out = i32(np.zeros(6), device)
+    compute_fall(
+        poses_on(device, pose),
+        f32(terrain_z, device),
+        out,
+        max_tilt=MAX_TILT,
+        min_base_height=MIN_HEIGHT,
+        forbidden_forces=wp.array(forbidden, dtype=wp.vec3, device=device),
+    )
+    np.testing.assert_array_equal(out.numpy(), [0, 0, 1, 1, 1, 1])
+    compute_fall(
+        poses_on(device, pose[:3]),
+        f32(terrain_z[:3], device),
+        out[:3],
+        max_tilt=MAX_TILT,
+        min_base_height=0.25,
+    )
+    np.testing.assert_array_equal(out.numpy()[:3], [0, 0, 1])  # without the optional forbidden contacts
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_stair_progress_matches_reference(device, npref, world_count, world_mask):
+    """One step from random prior flags against the latch rules written out in NumPy."""
+    rng = np.random.default_rng(20 + world_count)
+    pose = npref.random_poses(rng, world_count, low=(0, -1, 0.1), high=(4, 1, 0.8), max_tilt=1.0)
+    terrain_z = rng.uniform(0.0, 0.3, world_count).astype(np.float32)
+    riser_x = rng.uniform(1.0, 3.0, world_count).astype(np.float32)
+    climbed0 = (rng.random(world_count) < 0.5).astype(np.int32)
+    fell0 = ((rng.random(world_count) < 0.3) & (climbed0 == 1)).astype(np.int32)
+    mask_np, mask = world_mask(world_count, device)
+    climbed, fell, success = i32(climbed0, device), i32(fell0, device), i32(np.full(world_count, -7), device)
+    update_stair_progress(
+        poses_on(device, pose),
+        f32(terrain_z, device),
+        f32(riser_x, device),
+        climbed,
+        fell,
+        success,
+        max_tilt=MAX_TILT,
+        min_base_height=MIN_HEIGHT,
+        climb_margin=0.1,
+        mask=mask,
+    )
+    upright = reference_upright(npref, pose, terrain_z)
+    want_fell = fell0 | ((climbed0 == 1) & ~upright)
+    want_climbed = climbed0 | (upright & (pose[:, 0] >= riser_x + np.float32(0.1)))
+    want_success = want_climbed & (want_fell == 0)
+    a = mask_np != 0
+    np.testing.assert_array_equal(climbed.numpy()[a], want_climbed[a])
+    np.testing.assert_array_equal(fell.numpy()[a], want_fell[a])
+    np.testing.assert_array_equal(success.numpy()[a], want_success[a])
+    np.testing.assert_array_equal(climbed.numpy()[~a], climbed0[~a])
+    np.testing.assert_array_equal(success.numpy()[~a], -7)
+
+
+def test_stair_success_episode(device, npref):
+    """Three worlds through an episode (last riser at x = 2 m):
+
+    0: drives past the riser upright and stays upright -> success.
+    1: climbs, then tips over (tilt 1.2 rad) and is upright again later -> latched failure.
+    2: crosses the riser while tilted, never upright past it -> never climbed.
+    A reset then clears every flag and stores the new start x.
+    """
+    level = npref.quat_from_rpy(0, 0, 0)[0]
+    tipped = npref.quat_from_rpy(1.2, 0, 0)[0]
+    xs = [1.0, 1.9, 2.1, 2.5, 3.0]
+    rot = [[level] * 5, [level, level, level, tipped, level], [tipped] * 5]
+    climbed, fell, success = (i32(np.zeros(3), device) for _ in range(3))
+    history = []
+    for step, x in enumerate(xs):
+        pose = np.array([[x, 0, 0.5, *rot[w][step]] for w in range(3)], np.float32)
+        update_stair_progress(
+            poses_on(device, pose),
+            f32(np.zeros(3), device),
+            f32(np.full(3, 2.0), device),
+            climbed,
+            fell,
+            success,
+            max_tilt=MAX_TILT,
+            min_base_height=MIN_HEIGHT,
+        )
+        history.append((climbed.numpy().copy(), fell.numpy().copy(), success.numpy().copy()))
+    np.testing.assert_array_equal([h[2][0] for h in history], [0, 0, 1, 1, 1])
+    np.testing.assert_array_equal([h[2][1] for h in history], [0, 0, 1, 0, 0])
+    np.testing.assert_array_equal([h[1][1] for h in history], [0, 0, 0, 1, 1])
+    np.testing.assert_array_equal([h[0][2] for h in history], [0, 0, 0, 0, 0])
+
+    x_start, e_signed, e_pos = (f32(np.full(3, 9.0), device) for _ in range(3))
+    start = np.array([[0.25, 0, 0.5, *level]] * 3, np.float32)
+    reset_episode_metrics(
+        poses_on(device, start), i32([1, 1, 0], device), x_start, e_signed, e_pos, climbed, fell, success
+    )
+    np.testing.assert_array_equal(x_start.numpy(), [0.25, 0.25, 9.0])
+    np.testing.assert_array_equal(e_signed.numpy(), [0, 0, 9.0])
+    np.testing.assert_array_equal(success.numpy(), [0, 0, 0])
+    np.testing.assert_array_equal(fell.numpy(), [0, 0, 0])  # world 2 never fell after climbing
+
+
+def test_nan_pose_never_climbs_and_fails_after_climb(device):
+    pose = np.full((2, 7), np.nan, np.float32)
+    climbed, fell, success = i32([0, 1], device), i32([0, 0], device), i32([0, 1], device)
+    update_stair_progress(
+        poses_on(device, pose),
+        f32([0, 0], device),
+        f32([-10, -10], device),
+        climbed,
+        fell,
+        success,
+        max_tilt=MAX_TILT,
+        min_base_height=MIN_HEIGHT,
+    )
+    np.testing.assert_array_equal(climbed.numpy(), [0, 1])
+    np.testing.assert_array_equal(fell.numpy(), [0, 1])
+    np.testing.assert_array_equal(success.numpy(), [0, 0])
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_joint_energy_matches_reference(device, world_count, world_mask):
+    """Three steps of signed (eq. 10) and positive-only joint work, including strided joint views."""
+    rng = np.random.default_rng(30 + world_count)
+    mask_np, mask = world_mask(world_count, device)
+    signed, positive = f32(np.zeros(world_count), device), f32(np.zeros(world_count), device)
+    want_signed = np.zeros(world_count)
+    want_positive = np.zeros(world_count)
+    dt = 0.005
+    for _ in range(3):
+        tau = rng.normal(0.0, 20.0, (world_count, 14)).astype(np.float32)
+        qd = rng.normal(0.0, 3.0, (world_count, 14)).astype(np.float32)
+        power = tau[:, 6:].astype(np.float64) * qd[:, 6:]
+        want_signed += power.sum(1) * dt
+        want_positive += np.maximum(power, 0).sum(1) * dt
+        accumulate_joint_energy(f32(tau, device)[:, 6:], f32(qd, device)[:, 6:], signed, positive, dt=dt, mask=mask)
+    a = mask_np != 0
+    np.testing.assert_allclose(signed.numpy()[a], want_signed[a], rtol=1e-4, atol=1e-4)
+    np.testing.assert_allclose(positive.numpy()[a], want_positive[a], rtol=1e-4, atol=1e-4)
+    np.testing.assert_array_equal(signed.numpy()[~a], 0.0)
+    assert (positive.numpy() >= signed.numpy() - 1e-6).all()
+
+
+def test_joint_energy_nan_propagates(device):
+    signed, positive = f32([0, 0], device), f32([0, 0], device)
+    accumulate_joint_energy(
+        f32([[np.nan, 1.0], [1.0, 1.0]], device),
+        f32([[1.0, 1.0], [2.0, -1.0]], device),
+        signed,
+        positive,
+        dt=0.5,
+    )
+    assert np.isnan(signed.numpy()[0]) and np.isnan(positive.numpy()[0])
+    np.testing.assert_array_equal(signed.numpy()[1], 0.5)  # (2 - 1) * 0.5
+    np.testing.assert_array_equal(positive.numpy()[1], 1.0)  # 2 * 0.5
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_cost_of_transport_matches_reference(device, world_count, world_mask):
+    rng = np.random.default_rng(40 + world_count)
+    energy = rng.uniform(-5.0, 200.0, world_count).astype(np.float32)
+    x_start = rng.uniform(-1.0, 1.0, world_count).astype(np.float32)
+    pose = np.zeros((world_count, 7), np.float32)
+    pose[:, 6] = 1.0
+    pose[:, 0] = rng.uniform(-1.0, 5.0, world_count)
+    pose[0, 0] = x_start[0]  # zero distance
+    mask_np, mask = world_mask(world_count, device)
+    out = f32(np.full(world_count, -7.0), device)
+    compute_cost_of_transport(
+        f32(energy, device), f32(x_start, device), poses_on(device, pose), out, mass=12.5, mask=mask
+    )
+    distance = pose[:, 0].astype(np.float64) - x_start
+    with np.errstate(divide="ignore", invalid="ignore"):
+        want = np.where(distance > 0, energy / (12.5 * 9.81 * distance), np.nan)
+    a = mask_np != 0
+    np.testing.assert_allclose(out.numpy()[a], want[a], rtol=1e-4)  # NaN where distance <= 0, both sides
+    np.testing.assert_array_equal(out.numpy()[~a], -7.0)
+
+
+def test_cost_of_transport_hand_value(device):
+    """98.1 J over 1 m at 10 kg: 98.1 / (10 * 9.81 * 1) = 1. Backwards or in place: NaN."""
+    pose = np.array([[1.5, 0, 0, 0, 0, 0, 1], [0.5, 0, 0, 0, 0, 0, 1], [0.0, 0, 0, 0, 0, 0, 1]], np.float32)
+    out = f32(np.zeros(3), device)
+    compute_cost_of_transport(
+        f32([98.1, 98.1, 98.1], device), f32([0.5, 0.5, 0.5], device), poses_on(device, pose), out, mass=10.0
+    )
+    got = out.numpy()
+    np.testing.assert_allclose(got[0], 1.0, rtol=1e-6)
+    assert np.isnan(got[1]) and np.isnan(got[2])
+
+
+def test_launcher_validation(device):
+    pose = wp.zeros(7, dtype=wp.transform, device=device)
+    z7 = wp.zeros(7, dtype=float, device=device)
+    flags = [wp.zeros(7, dtype=wp.int32, device=device) for _ in range(3)]
+    with pytest.raises(ValueError, match=r"^nonfinite: expected dtype int32, got float32"):
+        detect_nonfinite(
+            pose,
+            wp.zeros(7, dtype=wp.spatial_vector, device=device),
+            wp.zeros((7, 3), dtype=float, device=device),
+            wp.zeros((7, 3), dtype=float, device=device),
+            z7,
+        )
+    with pytest.raises(ValueError, match=r"^joint_qd: expected shape \(7, \*\), got \(6, 3\)"):
+        detect_nonfinite(
+            pose,
+            wp.zeros(7, dtype=wp.spatial_vector, device=device),
+            wp.zeros((7, 3), dtype=float, device=device),
+            wp.zeros((6, 3), dtype=float, device=device),
+            flags[0],
+        )
+    with pytest.raises(ValueError, match="^max_tilt: must be > 0"):
+        compute_fall(pose, z7, flags[0], max_tilt=0.0, min_base_height=0.2)
+    with pytest.raises(ValueError, match="^max_tilt: must be <= pi"):
+        compute_fall(pose, z7, flags[0], max_tilt=4.0, min_base_height=0.2)
+    with pytest.raises(ValueError, match="^forbidden_forces: expected dtype vec3f"):
+        compute_fall(
+            pose,
+            z7,
+            flags[0],
+            max_tilt=1.0,
+            min_base_height=0.2,
+            forbidden_forces=wp.zeros((7, 2), dtype=float, device=device),
+        )
+    with pytest.raises(ValueError, match=r"^last_riser_x: expected shape \(7,\), got \(3,\)"):
+        update_stair_progress(
+            pose, z7, wp.zeros(3, dtype=float, device=device), *flags, max_tilt=1.0, min_base_height=0.2
+        )
+    with pytest.raises(ValueError, match="^success: expected dtype int32"):
+        update_stair_progress(pose, z7, z7, *flags[:2], z7, max_tilt=1.0, min_base_height=0.2)
+    with pytest.raises(ValueError, match="^dt: must be > 0"):
+        accumulate_joint_energy(
+            wp.zeros((7, 2), dtype=float, device=device),
+            wp.zeros((7, 2), dtype=float, device=device),
+            z7,
+            z7,
+            dt=-0.1,
+        )
+    with pytest.raises(ValueError, match=r"^joint_qd: expected shape \(7, 2\), got \(7, 3\)"):
+        accumulate_joint_energy(
+            wp.zeros((7, 2), dtype=float, device=device),
+            wp.zeros((7, 3), dtype=float, device=device),
+            z7,
+            z7,
+            dt=0.1,
+        )
+    with pytest.raises(ValueError, match="^mass: must be > 0"):
+        compute_cost_of_transport(z7, z7, pose, z7, mass=0.0)
+    with pytest.raises(ValueError, match=r"^mask: expected shape \(7,\)"):
+        reset_episode_metrics(pose, wp.zeros(3, dtype=wp.int32, device=device), z7, z7, z7, *flags)
