@@ -12,6 +12,14 @@ One module per concern, each kernel beside the launcher the env calls:
   ``(world_count, obs_dim)`` buffer.
 - ``metrics``: non-finite state detection, fall detection, stair success flags, cost of transport
   (prior-knowledge seed, eq. 10).
+- ``joints``: clipped actions (action order) -> joint position/velocity targets; joint state gathered
+  into action order.
+- ``stairs_layout``: a world's terrain level -> its stair boxes' shape transforms and scales, height-grid
+  offset and last-riser x, at reset.
+- ``curriculum``: terrain levels (legged_gym rule) and the command range widened on tracking
+  (prior-knowledge seed), on device at reset.
+- ``resets``: world resets (spawn noise, commands), done flags, pushes, and the device RNG seed that
+  keeps captured graphs drawing fresh numbers.
 
 Conventions shared by every module: Z up, gravity (0, 0, -9.81) m/s^2, SI units; base pose
 ``wp.transform`` and base velocity ``wp.spatial_vector`` (linear first, both world frame, Newton 1.8);

@@ -91,3 +91,322 @@ class SimCfg:
     def decimation(self) -> int:
         """Physics substeps per control step."""
         return round(self.control_dt / self.physics_dt)
+
+
+@dataclass(frozen=True)
+class TerrainCfg:
+    """Stair difficulty levels and the terrain curriculum (one staircase per world, resized at reset)."""
+
+    riser_range: tuple[float, float] = (0.05, 0.20)
+    """Riser height [m] of the easiest and the hardest level; levels are linear in between."""
+    tread_range: tuple[float, float] = (0.30, 0.50)
+    """Tread depth [m]: the easiest level gets the longest tread; snapped to the height-grid cell."""
+    num_levels: int = 10
+    riser_heights: tuple[float, ...] = ()
+    """Explicit riser height per level [m] (evaluation: (0.05, 0.10, 0.15)); overrides riser_range."""
+    num_steps: int = 5
+    """Risers per staircase; 1 gives the single-step terrain."""
+    approach_length: float = 1.5
+    """Flat ground from the spawn point to the first riser [m] (a multiple of cell_size)."""
+    top_length: float = 2.0
+    """Top landing depth [m]."""
+    descent: bool = False
+    """Steps down after the landing."""
+    width: float = 1.5
+    """Stair width [m]."""
+    init_level_max: int = 0
+    """Initial levels are drawn uniformly from [0, init_level_max]."""
+    curriculum: bool = True
+    """Move a world up a level when it climbs, down when it covers less than half the commanded distance."""
+    cell_size: float = 0.05
+    """Height-grid cell [m]; the scan's 0.05 m spacing (prior-knowledge seed)."""
+
+    def __post_init__(self):
+        lo, hi = self.riser_range
+        check(
+            0.05 <= lo <= hi <= 0.50,
+            "terrain.riser_range",
+            f"must satisfy 0.05 <= lo <= hi <= 0.50 m, got {self.riser_range}",
+        )
+        tlo, thi = self.tread_range
+        check(
+            0.25 <= tlo <= thi <= 0.50,
+            "terrain.tread_range",
+            f"must satisfy 0.25 <= lo <= hi <= 0.50 m, got {self.tread_range}",
+        )
+        check(self.num_levels >= 1, "terrain.num_levels", f"must be >= 1, got {self.num_levels}")
+        for h in self.riser_heights:
+            check(0.05 <= h <= 0.50, "terrain.riser_heights", f"each must be in [0.05, 0.50] m, got {h}")
+        check(self.num_steps >= 1, "terrain.num_steps", f"must be >= 1, got {self.num_steps}")
+        check(
+            0 <= self.init_level_max < self.level_count,
+            "terrain.init_level_max",
+            f"must be in [0, {self.level_count - 1}], got {self.init_level_max}",
+        )
+        check(self.cell_size > 0, "terrain.cell_size", f"must be > 0, got {self.cell_size}")
+        steps = self.approach_length / self.cell_size
+        check(
+            math.isclose(steps, round(steps), abs_tol=1e-6),
+            "terrain.approach_length",
+            f"must be a multiple of terrain.cell_size ({self.cell_size}) so the first riser is on a cell edge, "
+            f"got {self.approach_length}",
+        )
+
+    @property
+    def level_count(self) -> int:
+        return len(self.riser_heights) if self.riser_heights else self.num_levels
+
+
+@dataclass(frozen=True)
+class CommandCfg:
+    """Base velocity commands, one per episode, and the prior-knowledge seed's command curriculum."""
+
+    lin_vel_x_range: tuple[float, float] = (0.3, 1.0)
+    """Initial forward speed range [m/s]."""
+    lin_vel_y_range: tuple[float, float] = (0.0, 0.0)
+    yaw_rate_range: tuple[float, float] = (0.0, 0.0)
+    """[rad/s]"""
+    curriculum: bool = False
+    """Widen lin_vel_x_range by curriculum_step on both sides when tracking reaches the threshold."""
+    curriculum_threshold: float = 0.8
+    """Fraction of the linear tracking reward's maximum (prior-knowledge seed: 80 %)."""
+    curriculum_step: float = 0.5
+    """[m/s]"""
+    lin_vel_x_limit: tuple[float, float] = (-1.0, 1.5)
+    """Bounds the curriculum never widens past [m/s]."""
+
+    def __post_init__(self):
+        for name in ("lin_vel_x_range", "lin_vel_y_range", "yaw_rate_range", "lin_vel_x_limit"):
+            lo, hi = getattr(self, name)
+            check(lo <= hi, f"commands.{name}", f"must have lo <= hi, got {(lo, hi)}")
+        check(
+            0 < self.curriculum_threshold <= 1,
+            "commands.curriculum_threshold",
+            f"must be in (0, 1], got {self.curriculum_threshold}",
+        )
+        check(self.curriculum_step >= 0, "commands.curriculum_step", f"must be >= 0, got {self.curriculum_step}")
+
+
+RewardPreset = Literal["contact_guided", "prior_knowledge"]
+
+CONTACT_GUIDED_WEIGHTS: tuple[tuple[str, float], ...] = (
+    ("track_lin_vel_xy_exp", 1.0),
+    ("track_ang_vel_z_exp", 0.5),
+    ("flat_orientation_l2", -5.0),
+    ("base_height_l2", -10.0),
+    ("ang_vel_xy_l2", -0.05),
+)
+"""The contact-guided seed's minimal reward: velocity tracking + posture stability (weights per second)."""
+
+PRIOR_KNOWLEDGE_WEIGHTS: tuple[tuple[str, float], ...] = (
+    ("track_lin_vel_xy_exp", 1.0),
+    ("track_ang_vel_z_exp", 0.5),
+    ("joint_torque_l2", -1.0e-5),
+    ("joint_acc_l2", -2.5e-7),
+    ("joint_pos_limits", -10.0),
+    ("feet_air_time", -1.0),
+    ("no_fly", 0.25),
+    ("action_rate_l2", -0.01),
+)
+"""The prior-knowledge seed's eqs. 1-8 (weights per second; eq. 6's sign lives in the weight)."""
+
+
+@dataclass(frozen=True)
+class RewardCfg:
+    """Named, weighted reward terms (kernels/rewards.py). Weights are per second (IsaacLab convention):
+    the env multiplies them by the control dt, so returns do not depend on the control rate."""
+
+    preset: RewardPreset = "contact_guided"
+    weights: tuple[tuple[str, float], ...] = CONTACT_GUIDED_WEIGHTS
+    """(term, weight) in the preset's term order; the sign lives in the weight."""
+    sigma: float = 0.25
+    """Tracking kernel width [(m/s)^2] (prior-knowledge seed, eq. 2)."""
+    base_height_target: float | None = None
+    """Base height over the terrain [m] for base_height_l2; None takes the robot's standing height."""
+    air_time_target: float = 0.5
+    """[s], eq. 6."""
+    no_fly: Literal["at_least_one", "exactly_one"] = "at_least_one"
+
+    def __post_init__(self):
+        check(self.sigma > 0, "rewards.sigma", f"must be > 0, got {self.sigma}")
+        for name, weight in self.weights:
+            check(math.isfinite(weight), f"rewards.weights.{name}", f"must be finite, got {weight}")
+
+    @property
+    def torque_term(self) -> str:
+        names = [n for n, _ in self.weights]
+        return "joint_torque_sum_sq" if "joint_torque_sum_sq" in names else "joint_torque_l2"
+
+
+@dataclass(frozen=True)
+class ObsCfg:
+    """Observation groups. The policy sees proprioception (+ the height scan when height_scan_px > 0)."""
+
+    height_scan_px: float = 0.0
+    """Forward extent P_x of the policy's height scan [m] (0-1.25; 0 = no terrain knowledge)."""
+    height_scan_py: float = 0.5
+    """Lateral extent P_y [m]."""
+    critic_scan_px: float = 1.0
+    """Forward extent of the critic's privileged height scan [m]."""
+    base_lin_vel_in_policy: bool = True
+    noise: bool = False
+    """Uniform observation noise on the policy group (scales in ObsCfg.noise_scales)."""
+    noise_scales: tuple[tuple[str, float], ...] = (
+        ("base_lin_vel_b", 0.1),
+        ("base_ang_vel_b", 0.2),
+        ("projected_gravity_b", 0.05),
+        ("joint_pos_rel", 0.01),
+        ("joint_vel", 1.5),
+        ("height_scan", 0.05),
+    )
+    """Half-width of the uniform noise per term, in the term's raw unit."""
+
+    def __post_init__(self):
+        check(
+            0 <= self.height_scan_px <= 1.25, "obs.height_scan_px", f"must be in [0, 1.25] m, got {self.height_scan_px}"
+        )
+        check(self.height_scan_py > 0, "obs.height_scan_py", f"must be > 0, got {self.height_scan_py}")
+        check(
+            0 < self.critic_scan_px <= 1.25, "obs.critic_scan_px", f"must be in (0, 1.25] m, got {self.critic_scan_px}"
+        )
+
+
+@dataclass(frozen=True)
+class GateCfg:
+    """Contact-gate thresholds (contact-guided seed, eqs. 4-5), as fractions of the robot's weight m g,
+    per wheel (the gate kernel's "max" reduction)."""
+
+    tau_up: tuple[float, float] = (0.3, 1.0)
+    """f_xy ramp: flat rolling sees ~0.05 m g per wheel, a riser impact ~1 m g (tests/sim)."""
+    tau_down: tuple[float, float] = (0.6, 1.5)
+    """f_z ramp: a wheel on a tread carries ~0.5 m g; a hard landing exceeds the robot's weight."""
+
+    def __post_init__(self):
+        for name in ("tau_up", "tau_down"):
+            lo, hi = getattr(self, name)
+            check(0 <= lo < hi, f"gates.{name}", f"must satisfy 0 <= low < high, got {(lo, hi)}")
+
+
+@dataclass(frozen=True)
+class TerminationCfg:
+    max_tilt: float = 1.0
+    """Base tilt from upright beyond which a world has fallen [rad]."""
+    min_height_fraction: float = 0.5
+    """Fallen when the base is lower than this fraction of its standing height above the terrain."""
+    forbidden_contacts: bool = True
+    """Fallen when the base or a thigh touches anything (> 1 N)."""
+
+    def __post_init__(self):
+        check(0 < self.max_tilt <= math.pi, "terminations.max_tilt", f"must be in (0, pi], got {self.max_tilt}")
+        check(
+            0 <= self.min_height_fraction < 1,
+            "terminations.min_height_fraction",
+            f"must be in [0, 1), got {self.min_height_fraction}",
+        )
+
+
+@dataclass(frozen=True)
+class DomainRandCfg:
+    """Domain randomization (all off by default, as for reproduction runs). Friction, mass and gains are
+    drawn once per world when the env is built; pushes happen during episodes."""
+
+    friction_range: tuple[float, float] = (1.0, 1.0)
+    added_base_mass: tuple[float, float] = (0.0, 0.0)
+    """[kg]"""
+    motor_gain_scale: tuple[float, float] = (1.0, 1.0)
+    """Scale of every drive's stiffness and damping."""
+    push_interval_s: float = 0.0
+    """Seconds between pushes of a world's base (0 = no pushes)."""
+    push_velocity: float = 0.0
+    """Push: U(-v, v) added to base vx and vy [m/s]."""
+
+    def __post_init__(self):
+        for name in ("friction_range", "added_base_mass", "motor_gain_scale"):
+            lo, hi = getattr(self, name)
+            check(lo <= hi, f"domain_rand.{name}", f"must have lo <= hi, got {(lo, hi)}")
+        check(self.friction_range[0] >= 0, "domain_rand.friction_range", "must be >= 0")
+        check(self.motor_gain_scale[0] > 0, "domain_rand.motor_gain_scale", "must be > 0")
+        check(self.push_interval_s >= 0, "domain_rand.push_interval_s", f"must be >= 0, got {self.push_interval_s}")
+
+
+TaskName = Literal["wheeled-stairs", "wheeled-stairs-teacher", "biped-stairs"]
+
+
+@dataclass(frozen=True)
+class EnvCfg:
+    """One stair-locomotion task: robot, terrain, commands, rewards, observations, terminations."""
+
+    task: TaskName = "wheeled-stairs"
+    robot: RobotCfg = RobotCfg()
+    num_envs: int = 8
+    episode_length_s: float = 20.0
+    leg_action_scale: float = 0.5
+    """Leg position target = default + scale * action [rad]."""
+    wheel_action_scale: float = 10.0
+    """Wheel velocity target = scale * action [rad/s]."""
+    action_clip: float = 10.0
+    hold_wheels: bool = False
+    """Teacher task: wheels become stiff position holds and the policy commands only the 6 leg joints."""
+    spawn_xy_noise: float = 0.05
+    spawn_yaw_noise: float = 0.1
+    joint_pos_noise: float = 0.05
+    seed: int = 0
+    terrain: TerrainCfg = TerrainCfg()
+    commands: CommandCfg = CommandCfg()
+    rewards: RewardCfg = RewardCfg()
+    obs: ObsCfg = ObsCfg()
+    gates: GateCfg = GateCfg()
+    terminations: TerminationCfg = TerminationCfg()
+    domain_rand: DomainRandCfg = DomainRandCfg()
+    sim: SimCfg = SimCfg()
+
+    def __post_init__(self):
+        check(self.num_envs > 0, "env.num_envs", f"must be > 0, got {self.num_envs}")
+        check(self.episode_length_s > 0, "env.episode_length_s", f"must be > 0, got {self.episode_length_s}")
+        check(self.action_clip > 0, "env.action_clip", f"must be > 0, got {self.action_clip}")
+        check(
+            not self.hold_wheels or self.robot.kind == "wheeled_biped",
+            "env.hold_wheels",
+            "needs the wheeled biped",
+        )
+        check(
+            self.rewards.preset == "contact_guided" or self.robot.kind == "biped",
+            "env.rewards.preset",
+            "prior_knowledge needs feet (the biped)",
+        )
+
+    @property
+    def max_episode_length(self) -> int:
+        """Control steps per episode."""
+        return math.ceil(self.episode_length_s / self.sim.control_dt)
+
+
+def wheeled_stairs() -> EnvCfg:
+    """The contact-guided seed's student task: 8 actions (6 legs + 2 wheels), minimal reward, no terrain sensor."""
+    return EnvCfg(task="wheeled-stairs", robot=RobotCfg("wheeled_biped"))
+
+
+def wheeled_stairs_teacher() -> EnvCfg:
+    """The contact-guided seed's teacher task: wheels held, 6 leg actions."""
+    return EnvCfg(task="wheeled-stairs-teacher", robot=RobotCfg("wheeled_biped"), hold_wheels=True)
+
+
+def biped_stairs(height_scan_px: float = 0.75) -> EnvCfg:
+    """The prior-knowledge seed's task: 10 leg actions, eqs. 1-8, height scan P_x x P_y, command curriculum."""
+    return EnvCfg(
+        task="biped-stairs",
+        robot=RobotCfg("biped"),
+        terrain=TerrainCfg(riser_range=(0.05, 0.30)),
+        commands=CommandCfg(lin_vel_x_range=(-0.5, 0.5), curriculum=True),
+        rewards=RewardCfg(preset="prior_knowledge", weights=PRIOR_KNOWLEDGE_WEIGHTS),
+        obs=ObsCfg(height_scan_px=height_scan_px),
+        spawn_yaw_noise=0.0,
+    )
+
+
+TASKS = {
+    "wheeled-stairs": wheeled_stairs,
+    "wheeled-stairs-teacher": wheeled_stairs_teacher,
+    "biped-stairs": biped_stairs,
+}
+"""Task name -> preset function."""

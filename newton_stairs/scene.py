@@ -24,6 +24,12 @@ from newton_stairs.config import RobotCfg, SimCfg
 
 CONTACT_SHAPES = {"wheeled_biped": "*_wheel_link/*", "biped": "*_foot_link/*"}
 """Shapes whose contact forces the scene senses, per robot kind (two per robot, left first)."""
+FORBIDDEN_SHAPES = ["*/base/*", "*_thigh_link/*"]
+"""Shapes that must not touch anything: base, then left and right thigh."""
+HOLD_STIFFNESS = 200.0
+"""[N m/rad] of a held joint (a wheel locked for the teacher task)."""
+HOLD_DAMPING = 5.0
+"""[N m s/rad]"""
 
 
 @dataclass
@@ -50,6 +56,9 @@ class Scene:
         world_count: int,
         device: str | None = None,
         sim: SimCfg | None = None,
+        *,
+        held_joints: Sequence[str] = (),
+        forbidden_contacts: bool = False,
     ):
         import newton
         import warp as wp
@@ -73,6 +82,7 @@ class Scene:
         if not robot.fixed_base:
             spawn_z = self.robot.standing_base_height + robot.spawn_height_margin
             robot_builder.joint_q[0:7] = [0.0, 0.0, spawn_z, 0.0, 0.0, 0.0, 1.0]
+        self._hold_joints(robot_builder, held_joints)
 
         builder = newton.ModelBuilder()
         for params, group in itertools.groupby(self.stairs):
@@ -108,11 +118,16 @@ class Scene:
         )
         self.contacts = pipeline.contacts()
         self.sensor = newton.sensors.SensorContact(
-            self.model,
-            sensing_shapes=CONTACT_SHAPES[self.robot.kind],
-            request_contact_attributes=False,
+            self.model, sensing_shapes=CONTACT_SHAPES[self.robot.kind], request_contact_attributes=False
         )
-        self.observables = self.solver.observables(kinds=self.sensor.solver_observable_kinds, contacts=self.contacts)
+        # Base and thighs touching anything ends an episode (a fall), sensed the same way.
+        self.forbidden_sensor = (
+            newton.sensors.SensorContact(self.model, sensing_shapes=FORBIDDEN_SHAPES, request_contact_attributes=False)
+            if forbidden_contacts
+            else None
+        )
+        kinds = set(self.sensor.solver_observable_kinds) | {self.solver.ObservableKind.QFRC_ACTUATOR}
+        self.observables = self.solver.observables(kinds=kinds, contacts=self.contacts)
         t3 = time.perf_counter()
         self.graph = None
         if s.use_graph:
@@ -130,6 +145,33 @@ class Scene:
         """Contact force on each wheel (wheeled biped) or foot (biped) [N], world frame, ``(world_count, 2)``
         vec3, left first; a view of the sensor's buffer, valid after :meth:`step`."""
         return self.sensor.total_force.reshape((self.world_count, 2))
+
+    @property
+    def forbidden_forces(self):
+        """Contact force on the base and each thigh [N], world frame, ``(world_count, 3)`` vec3 (or None)."""
+        if self.forbidden_sensor is None:
+            return None
+        return self.forbidden_sensor.total_force.reshape((self.world_count, -1))
+
+    @property
+    def joint_torque(self):
+        """Actuator torque per DoF [N m] of the last substep, ``(world_count, dofs_per_world)`` float view
+        (SolverMuJoCo's ``qfrc_actuator`` observable, Newton DoF order; the free joint's 6 entries are 0)."""
+        return self.observables.qfrc_actuator.reshape((self.world_count, -1))
+
+    def _hold_joints(self, builder, names: Sequence[str]) -> None:
+        """Turns the named joints into stiff position holds at their default angle (the teacher's wheels)."""
+        import newton
+
+        for name in names:
+            if name not in self.robot.dof_joints:
+                raise ValueError(f"held_joints: no joint {name!r} (joints: {', '.join(self.robot.dof_joints)})")
+            k = self.robot.dof_joints.index(name)
+            dof, coord = self.robot.dof_offset + k, self.robot.coord_offset + k
+            builder.joint_target_mode[dof] = int(newton.JointTargetMode.POSITION)
+            builder.joint_target_ke[dof] = HOLD_STIFFNESS
+            builder.joint_target_kd[dof] = HOLD_DAMPING
+            builder.joint_target_q[coord] = builder.joint_q[coord]
 
     def reset_state(self) -> None:
         """All worlds back to the model's initial joint state (spawn pose, default joint angles)."""
@@ -150,6 +192,8 @@ class Scene:
             self.state_1.assign(self.state_0)
             self.state_0, self.state_1 = self.state_1, self.state_0
         self.sensor.update(self.state_0, self.contacts, observables=self.observables)
+        if self.forbidden_sensor is not None:
+            self.forbidden_sensor.update(self.state_0, self.contacts, observables=self.observables)
 
     def step(self) -> None:
         """Advances one control step; no host synchronisation."""

@@ -11,15 +11,22 @@ hash Warp has already cached (``Module.hashers``) and the test would silently ru
 
 from __future__ import annotations
 
+import importlib
+import pkgutil
 import types
 
 import numpy as np
 import pytest
 import warp as wp
 
-from newton_stairs.kernels import contact_gate, height_scan, metrics, observations, rewards
+import newton_stairs.kernels
 
-KERNEL_MODULES = (contact_gate, height_scan, rewards, observations, metrics)
+# Every public kernel module, so a new module is debug-checked without editing this list.
+KERNEL_MODULES = tuple(
+    importlib.import_module(f"newton_stairs.kernels.{info.name}")
+    for info in pkgutil.iter_modules(newton_stairs.kernels.__path__)
+    if not info.name.startswith("_")
+)
 
 wp.config.quiet = True
 

@@ -1,0 +1,122 @@
+"""Stair difficulty levels <-> per-world stair boxes <-> the shared height grid of the height scan.
+
+Design (measured choices in README "Terrain"): every world holds one staircase of the same box count,
+built at the easiest level's layout with the longest footprint. A world's level only changes at its
+reset, when a kernel (``kernels/stairs_layout.py``) rewrites the poses and half extents of that world's
+step boxes in Newton's ``shape_transform`` / ``shape_scale`` and the solver is told
+(``notify_model_changed(SHAPE_PROPERTIES)``, capturable in a graph). So the terrain curriculum moves
+worlds between levels freely, with no extra collision geometry per world.
+
+The height scan reads one grid shared by all worlds with one lane per level, laid side by side along
+grid y; a world's ``grid_offset`` points its world frame at the lane of its level. Treads, the approach
+and the landing are whole multiples of the grid cell, so every riser lies on a cell edge and the
+nearest-cell lookup reproduces the boxes exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from newton_stairs.authoring.stairs import StairsParams
+from newton_stairs.config import TerrainCfg
+
+
+def _snap(value: float, cell: float) -> float:
+    return round(value / cell) * cell
+
+
+@dataclass(frozen=True)
+class LevelTables:
+    """Per-level arrays (host, float32) that the reset kernel copies into each world's shapes."""
+
+    box_pose: np.ndarray
+    """(levels, boxes, 7) box poses in the world frame: position xyz + quaternion xyzw (identity)."""
+    box_scale: np.ndarray
+    """(levels, boxes, 3) box half extents [m]."""
+    last_riser_x: np.ndarray
+    """(levels,) world x of the last riser [m]."""
+    grid_offset: np.ndarray
+    """(levels, 3) world -> grid frame offset of each level's lane [m]."""
+
+
+class StairTerrain:
+    """The stair levels of one task, their box tables and the shared height grid."""
+
+    def __init__(self, cfg: TerrainCfg):
+        self.cfg = cfg
+        n = cfg.level_count
+        cell = cfg.cell_size
+        if cfg.riser_heights:
+            risers = list(cfg.riser_heights)
+        else:
+            lo, hi = cfg.riser_range
+            risers = [lo + (hi - lo) * (i / (n - 1) if n > 1 else 0.0) for i in range(n)]
+        t_lo, t_hi = cfg.tread_range
+        # harder levels: taller risers and shorter treads, snapped to whole cells (risers on cell edges)
+        treads = [_snap(t_hi - (t_hi - t_lo) * (i / (n - 1) if n > 1 else 0.0), cell) for i in range(n)]
+        self.levels: list[StairsParams] = [
+            StairsParams(
+                riser_height=round(h, 6),
+                tread_depth=round(min(max(t, 0.25), 0.50), 6),
+                num_steps=cfg.num_steps,
+                approach_length=cfg.approach_length,
+                top_length=_snap(cfg.top_length, cell),
+                width=cfg.width,
+                descent=cfg.descent,
+            )
+            for h, t in zip(risers, treads, strict=True)
+        ]
+        # Built geometry: the longest footprint, so its ground box covers every level.
+        self.template = max(self.levels, key=lambda p: p.length)
+        self.box_count = len(self.template.segments())
+        self.tables = self._tables()
+        self.heights, self.grid_origin = self._height_grid()
+
+    @property
+    def riser_heights(self) -> np.ndarray:
+        return np.array([p.riser_height for p in self.levels], dtype=np.float32)
+
+    @property
+    def lane_width(self) -> float:
+        """Grid-y extent of one level's lane [m]: the template's ground width."""
+        t = self.template
+        return t.width + 2 * t.ground_margin
+
+    def _tables(self) -> LevelTables:
+        levels, boxes = len(self.levels), self.box_count
+        pose = np.zeros((levels, boxes, 7), dtype=np.float32)
+        pose[..., 6] = 1.0
+        scale = np.zeros((levels, boxes, 3), dtype=np.float32)
+        for i, p in enumerate(self.levels):
+            for b, (x0, x1, top) in enumerate(p.segments()):
+                pose[i, b, :3] = ((x0 + x1) / 2, 0.0, top / 2)
+                scale[i, b] = ((x1 - x0) / 2, p.width / 2, top / 2)
+        last_riser = np.array([p.last_riser_x for p in self.levels], dtype=np.float32)
+        offset = np.zeros((levels, 3), dtype=np.float32)
+        offset[:, 1] = (np.arange(levels) + 0.5) * self.lane_width  # world y = 0 -> centre of the lane
+        return LevelTables(pose, scale, last_riser, offset)
+
+    def _height_grid(self) -> tuple[np.ndarray, tuple[float, float]]:
+        """(x_cells, levels * y_cells) float32 heights and the grid origin (x, y) of cell [0, 0]."""
+        t, cell = self.template, self.cfg.cell_size
+        x0 = -t.ground_margin
+        x_cells = math.ceil((t.length + 2 * t.ground_margin) / cell)
+        y_cells = round(self.lane_width / cell)
+        xc = x0 + (np.arange(x_cells) + 0.5) * cell  # cell centres: a riser on an edge is never ambiguous
+        yc = (np.arange(y_cells) + 0.5) * cell - self.lane_width / 2
+        heights = np.zeros((x_cells, len(self.levels) * y_cells), dtype=np.float32)
+        for i, p in enumerate(self.levels):
+            profile = np.zeros(x_cells, dtype=np.float32)
+            for x_start, x_end, top in p.segments():
+                profile[(xc >= x_start) & (xc < x_end)] = top
+            on_stairs = np.abs(yc) < p.width / 2
+            heights[:, i * y_cells : (i + 1) * y_cells] = np.where(on_stairs[None, :], profile[:, None], 0.0)
+        return heights, (x0, 0.0)
+
+    def height_at(self, level: int, x: float, y: float = 0.0) -> float:
+        """Terrain height [m] of ``level`` at world (x, y), from the boxes' description (for tests)."""
+        p = self.levels[level]
+        return p.height_at(x) if abs(y) < p.width / 2 else 0.0

@@ -1,0 +1,197 @@
+"""StairsEnv on CPU with a few worlds: the VecEnv contract, tasks, curricula, resets, NaN safety, gates."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+import torch
+import warp as wp
+
+from newton_stairs.config import (
+    CommandCfg,
+    TerrainCfg,
+    biped_stairs,
+    wheeled_stairs,
+    wheeled_stairs_teacher,
+)
+from newton_stairs.env import StairsEnv
+
+pytestmark = pytest.mark.slow
+
+TASKS = {
+    "wheeled-stairs": wheeled_stairs,
+    "wheeled-stairs-teacher": wheeled_stairs_teacher,
+    "biped-stairs": biped_stairs,
+}
+
+
+def make(task="wheeled-stairs", **overrides):
+    cfg = dataclasses.replace(TASKS[task](), num_envs=overrides.pop("num_envs", 3), **overrides)
+    return StairsEnv(cfg, "cpu")
+
+
+def world_view(env, array):
+    return wp.to_torch(array).view(env.num_envs, -1)
+
+
+@pytest.fixture(scope="module")
+def envs():
+    return {task: make(task) for task in TASKS}
+
+
+@pytest.mark.parametrize("task", sorted(TASKS))
+def test_reset_and_50_steps_are_finite(envs, task):
+    env = envs[task]
+    gen = torch.Generator().manual_seed(0)
+    for _ in range(50):
+        obs, rewards, dones, extras = env.step(torch.randn(env.num_envs, env.num_actions, generator=gen))
+        for name, value in obs.items():
+            assert torch.isfinite(value).all(), name
+        assert torch.isfinite(rewards).all()
+    assert rewards.shape == (env.num_envs,) and dones.shape == (env.num_envs,)
+    assert extras["time_outs"].shape == (env.num_envs,)
+    assert all(k.startswith("/") for k in extras["log"])
+    assert all(torch.isfinite(torch.as_tensor(v)).all() for v in extras["log"].values())
+
+
+def test_observation_and_action_sizes_follow_config(envs):
+    student, teacher, biped = envs["wheeled-stairs"], envs["wheeled-stairs-teacher"], envs["biped-stairs"]
+    assert (student.num_actions, teacher.num_actions, biped.num_actions) == (8, 6, 10)
+    # student policy: lin 3 + ang 3 + gravity 3 + commands 3 + leg pos 6 + joint vel 8 + last actions 8
+    assert student.obs["policy"].shape == (3, 34)
+    # the student's teacher group is exactly the teacher task's policy group
+    assert student.layouts["teacher"].slices == teacher.layouts["policy"].slices
+    assert student.obs["teacher"].shape == teacher.obs["policy"].shape == (3, 30)
+    assert student.obs["bc_weight"].shape == (3, 3) and "bc_weight" not in biped.obs.keys()
+    # biped: P_x 0.75 m x P_y 0.5 m at 0.05 m -> 16 x 11 scan points after 3+3+3+3+10+10+10
+    assert biped.layouts["policy"].size("height_scan") == 16 * 11
+    assert biped.obs["policy"].shape == (3, 42 + 176)
+    assert student.obs["critic"].shape[1] == 3 + 21 * 11
+    assert student.get_observations() is student.obs
+    assert student.max_episode_length == 1000
+
+
+def test_teacher_task_wheels_do_not_rotate(envs):
+    env = envs["wheeled-stairs-teacher"]
+    wheels = [env.robot.coord_offset + env.robot.dof_joints.index(w) for w in ("left_wheel", "right_wheel")]
+    q = world_view(env, env.scene.state_0.joint_q)
+    start = q[:, wheels].clone()
+    for _ in range(25):
+        env.step(torch.zeros(env.num_envs, env.num_actions))
+    still = env.episode_length_buf > 0
+    assert (q[still][:, wheels] - start[still]).abs().max() < 0.1
+
+
+def test_the_student_commands_wheel_speed(envs):
+    env = envs["wheeled-stairs"]
+    actions = torch.zeros(env.num_envs, env.num_actions)
+    actions[:, 6:] = 0.5
+    env.step(actions)
+    qd_target = world_view(env, env.scene.control.joint_target_qd)
+    wheel_dofs = [env.robot.dof_offset + env.robot.dof_joints.index(w) for w in ("left_wheel", "right_wheel")]
+    assert torch.allclose(qd_target[:, wheel_dofs], torch.full((3, 2), 0.5 * env.cfg.wheel_action_scale))
+
+
+def _teleport(env, world, x, z_over_terrain=None, vx=0.0):
+    q = world_view(env, env.scene.state_0.joint_q)
+    qd = world_view(env, env.scene.state_0.joint_qd)
+    level = int(env.level.numpy()[world])
+    height = env.terrain.height_at(level, x)
+    q[world, 0] = x
+    q[world, 2] = height + (z_over_terrain or env.robot.standing_base_height + 0.01)
+    qd[world, :] = 0.0
+    qd[world, 0] = vx
+
+
+def test_terrain_curriculum_moves_levels_up_and_down():
+    env = make(num_envs=2, terrain=TerrainCfg(init_level_max=3), episode_length_s=0.2)
+    env.level.assign(np.array([3, 3], np.int32))
+    env.reset_mask.fill_(1)
+    env._reset_and_observe()
+    # world 0 stands on the top landing (past the last riser); world 1 stays at the start
+    landing_x = float(env.last_riser_x.numpy()[0]) + 0.6
+    _teleport(env, 0, landing_x)
+    for _ in range(env.max_episode_length):
+        env.step(torch.zeros(2, env.num_actions))
+    levels = env.level.numpy()
+    assert levels[0] == 4, "climbed -> one level up"
+    assert levels[1] == 2, "covered less than half the commanded distance -> one level down"
+    assert float(env.last_riser_x.numpy()[0]) < landing_x - 0.6  # level 4's treads are shorter
+
+
+def test_command_range_widens_when_tracking_is_good():
+    commands = CommandCfg(lin_vel_x_range=(0.0, 0.0), curriculum=True, lin_vel_x_limit=(-1.0, 1.0))
+    env = make(num_envs=2, commands=commands, episode_length_s=0.2)
+    # standing still with a zero command tracks perfectly; one full episode (time-out) later the range widens
+    for _ in range(env.max_episode_length):
+        env.step(torch.zeros(2, env.num_actions))
+    np.testing.assert_allclose(env.command_range.numpy(), [-0.5, 0.5])
+
+
+def test_time_outs_are_flagged_apart_from_terminations():
+    env = make(num_envs=2, episode_length_s=0.1)
+    for step in range(env.max_episode_length):
+        obs, rewards, dones, extras = env.step(torch.zeros(2, env.num_actions))
+        if step < env.max_episode_length - 1:
+            assert not dones.any()
+    assert dones.tolist() == [1, 1]
+    assert extras["time_outs"].tolist() == [1.0, 1.0]
+    assert env.terminated.numpy().tolist() == [0.0, 0.0]
+    assert env.episode_length_buf.tolist() == [0, 0]  # reset on the spot
+
+
+def test_nan_world_is_reset_and_counted(envs):
+    env = envs["wheeled-stairs"]
+    before = int(env.nan_resets.numpy()[0])
+    qd = world_view(env, env.scene.state_0.joint_qd)
+    qd[1, 3] = float("nan")
+    obs, rewards, dones, extras = env.step(torch.zeros(env.num_envs, env.num_actions))
+    assert int(env.nan_resets.numpy()[0]) == before + 1
+    assert extras["log"]["/health/nan_resets"] == before + 1
+    assert dones[1] == 1 and extras["time_outs"][1] == 0
+    assert torch.isfinite(rewards).all()
+    for value in obs.values():
+        assert torch.isfinite(value).all()
+    assert torch.isfinite(world_view(env, env.scene.state_0.joint_qd)).all()
+
+
+def test_riser_impact_raises_gate_up_and_bc_weight():
+    env = make(num_envs=2, terrain=TerrainCfg(riser_heights=(0.15,)))
+    wheel_radius = 0.09
+    riser_x = env.cfg.terrain.approach_length
+    _teleport(env, 0, riser_x - wheel_radius - 0.08, vx=0.8)
+    actions = torch.zeros(2, env.num_actions)
+    actions[:, 6:] = 0.8 / wheel_radius / env.cfg.wheel_action_scale
+    gate_up, weight = [], []
+    for _ in range(15):
+        obs, *_ = env.step(actions)
+        weight.append(obs["bc_weight"][:, 0].clone())
+        gate_up.append(obs["bc_weight"][:, 1].clone())
+    gate_up, weight = torch.stack(gate_up), torch.stack(weight)
+    assert gate_up[:, 0].max() > 0.0, "riser impact: horizontal wheel force above tau_low_up"
+    assert weight[:, 0].max() > 1.0
+    assert gate_up[:5, 1].max() == 0.0  # world 1 is still on the flat approach
+
+
+def test_rsl_rl_runner_trains_2_iterations_of_stock_ppo(tmp_path):
+    from rsl_rl.runners import OnPolicyRunner
+
+    env = make(num_envs=4)
+    train_cfg = {
+        "algorithm": {"class_name": "PPO", "num_learning_epochs": 1, "num_mini_batches": 2},
+        "actor": {
+            "class_name": "MLPModel",
+            "hidden_dims": [32, 32],
+            "activation": "elu",
+            "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": 1.0},
+        },
+        "critic": {"class_name": "MLPModel", "hidden_dims": [32, 32], "activation": "elu"},
+        "obs_groups": {"actor": ["policy"], "critic": ["policy", "critic", "contact"]},
+        "num_steps_per_env": 8,
+        "save_interval": 1,
+        "logger": "tensorboard",
+    }
+    runner = OnPolicyRunner(env, train_cfg, log_dir=str(tmp_path), device="cpu")
+    runner.learn(num_learning_iterations=2)
+    assert runner.current_learning_iteration == 1
+    assert any(tmp_path.glob("model_*.pt"))
