@@ -156,8 +156,6 @@ class StairsEnv(VecEnv):
         self.terrain_z = zeros(n)
         self.feet_air_time = zeros((n, 2))
         self.contact_norm = zeros((n, 2))
-        self.contact_obs = zeros((n, 7))
-        self.bc_weight = zeros((n, 3))
 
         # --- terrain: levels, stair boxes of each world, shared height grid ----------------------
         rng = np.random.default_rng(cfg.seed)
@@ -238,17 +236,21 @@ class StairsEnv(VecEnv):
             self.layouts["teacher"] = ObsLayout(
                 policy_terms(teacher_cfg, self.leg_count, self.joint_count, self.leg_count, len(policy_pattern))
             )
-        self.obs_buffers = {name: zeros((n, layout.obs_dim)) for name, layout in self.layouts.items()}
-        self.obs_buffers["contact"] = self.contact_obs
+        # Two sets of observation buffers, written alternately: rsl-rl keeps a reference to the
+        # observations it acted on and copies them into its storage only after the next env.step.
+        sizes = {name: layout.obs_dim for name, layout in self.layouts.items()} | {"contact": 7}
         if robot.kind == "wheeled_biped":
-            self.obs_buffers["bc_weight"] = self.bc_weight
+            sizes["bc_weight"] = 3
+        self.obs_sets = [{name: zeros((n, size)) for name, size in sizes.items()} for _ in range(2)]
+        self.parity = 0
         self._obs_step = 0
 
         # --- torch views ---------------------------------------------------------------------------
         self.torch_actions = wp.to_torch(self.actions)
-        self.obs = TensorDict(
-            {name: wp.to_torch(buf) for name, buf in self.obs_buffers.items()}, batch_size=[n], device=self.device
-        )
+        self.obs_dicts = [
+            TensorDict({name: wp.to_torch(buf) for name, buf in bufs.items()}, batch_size=[n], device=self.device)
+            for bufs in self.obs_sets
+        ]
         self.rewards_t = wp.to_torch(self.reward)
         self.dones_t = wp.to_torch(self.reset_mask)
         self.time_outs_t = wp.to_torch(self.time_outs)
@@ -256,19 +258,21 @@ class StairsEnv(VecEnv):
         views = ("completed", "last_sums", "last_success", "last_climbed", "level", "nan_resets", "command_range")
         self._log_views = {name: wp.to_torch(getattr(self, name)) for name in views}
         self._log_views["riser_heights"] = torch.as_tensor(self.terrain.riser_heights, device=self.device)
-        if "bc_weight" in self.obs_buffers:
-            self._log_views["bc_weight"] = wp.to_torch(self.bc_weight)
+        self._bc_views = [wp.to_torch(bufs["bc_weight"]) for bufs in self.obs_sets if "bc_weight" in bufs]
 
         # --- first reset of every world, then capture the step -------------------------------------
         self.reset_mask.fill_(1)
         self._reset_and_observe()
-        self.graph = None
+        self.graphs = None
         if cfg.sim.use_graph and not o.noise:
             self._step_device()  # eager first: compiles every kernel and builds lazy tables before capture
-            with wp.ScopedCapture(device=self.wp_device) as capture:
-                self._step_device()
-            self.graph = capture.graph
-            # the capture ran the step's kernels once more: start again from a clean reset
+            self.graphs = []
+            for parity in (0, 1):  # one graph per observation buffer set
+                self.parity = parity
+                with wp.ScopedCapture(device=self.wp_device) as capture:
+                    self._step_device()
+                self.graphs.append(capture.graph)
+            # start training from a clean reset of every world
             self.reset_mask.fill_(1)
             self._reset_and_observe()
 
@@ -285,6 +289,16 @@ class StairsEnv(VecEnv):
         # rsl-rl's runner may assign a new tensor (random initial episode lengths); keep the shared buffer.
         self._episode_length_t.copy_(value.to(self._episode_length_t.dtype))
 
+    @property
+    def obs(self):
+        """The latest observation groups (a TensorDict of views of the Warp buffers)."""
+        return self.obs_dicts[self.parity]
+
+    @property
+    def out(self) -> dict:
+        """The Warp observation buffers the current step writes."""
+        return self.obs_sets[self.parity]
+
     def get_observations(self):
         return self.obs
 
@@ -292,8 +306,9 @@ class StairsEnv(VecEnv):
         import warp as wp
 
         self.torch_actions.copy_(actions)
-        if self.graph is not None:
-            wp.capture_launch(self.graph)
+        self.parity ^= 1  # the observations handed out last time stay intact
+        if self.graphs is not None:
+            wp.capture_launch(self.graphs[self.parity])
         else:
             self._step_device()
         return self.obs, self.rewards_t, self.dones_t, {"time_outs": self.time_outs_t, "log": self._log()}
@@ -322,13 +337,13 @@ class StairsEnv(VecEnv):
             self.scene.contact_forces,
             self.friction,
             self.contact_norm,
-            self.contact_obs,
+            self.out["contact"],
             robot_weight=self.robot_weight,
         )
-        if "bc_weight" in self.obs_buffers:
-            g, w = cfg.gates, self.robot_weight
+        if "bc_weight" in self.out:
+            g, w, bc = cfg.gates, self.robot_weight, self.out["bc_weight"]
             contact_gate.compute_contact_gates(
-                self.scene.contact_forces, self.bc_weight[:, 1], self.bc_weight[:, 2], self.bc_weight[:, 0],
+                self.scene.contact_forces, bc[:, 1], bc[:, 2], bc[:, 0],
                 tau_low_up=g.tau_up[0] * w, tau_high_up=g.tau_up[1] * w,
                 tau_low_down=g.tau_down[0] * w, tau_high_down=g.tau_down[1] * w,
             )  # fmt: skip
@@ -477,7 +492,7 @@ class StairsEnv(VecEnv):
                 )
             observations.compute_observations(
                 layout,
-                self.obs_buffers[name],
+                self.out[name],
                 seed=(self.cfg.seed * 7919 + self._obs_step * 31 + k) % (2**31),
                 **inputs,
             )
@@ -544,8 +559,8 @@ class StairsEnv(VecEnv):
         level = t["level"].long()
         log["/terrain/level"] = level.float().mean()
         log["/terrain/riser_height"] = t["riser_heights"][level].mean()
-        if "bc_weight" in t:
-            gates = t["bc_weight"].mean(0)
+        if self._bc_views:
+            gates = self._bc_views[self.parity].mean(0)
             log["/gates/w"], log["/gates/up"], log["/gates/down"] = gates[0], gates[1], gates[2]
         log["/health/nan_resets"] = t["nan_resets"].float().sum()
         log["/commands/lin_vel_x_lo"], log["/commands/lin_vel_x_hi"] = t["command_range"][0], t["command_range"][1]

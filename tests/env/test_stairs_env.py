@@ -195,3 +195,17 @@ def test_rsl_rl_runner_trains_2_iterations_of_stock_ppo(tmp_path):
     runner.learn(num_learning_iterations=2)
     assert runner.current_learning_iteration == 1
     assert any(tmp_path.glob("model_*.pt"))
+
+
+def test_observations_acted_on_survive_the_next_step(envs):
+    """rsl-rl stores the observations it acted on only after the next env.step, so that step must not
+    overwrite them (the env alternates two buffer sets)."""
+    env = envs["wheeled-stairs"]
+    obs_t = env.get_observations()
+    snapshot = obs_t.clone()
+    obs_next, *_ = env.step(torch.randn(env.num_envs, env.num_actions))
+    assert obs_next is not obs_t
+    for name in snapshot.keys():
+        assert torch.equal(obs_t[name], snapshot[name]), name
+    assert not torch.equal(obs_next["policy"], snapshot["policy"])
+    assert env.get_observations() is obs_next
