@@ -1,6 +1,8 @@
 """The ``newton-stairs`` command line (tyro).
 
     newton-stairs demo                         # build the scene, short CPU rollout, print what happened
+    newton-stairs train --task wheeled-stairs --algo teacher --preset cpu-smoke
+    newton-stairs export runs/wheeled-stairs-teacher/teacher/seed0
     newton-stairs assets check FILE...         # every problem of each USD file at once (exit 2) or a summary
     newton-stairs assets author all            # re-author every committed USD file under usd_assets/
     newton-stairs assets author wheeled-biped --out my.usda --robot.thigh-length 0.25
@@ -20,7 +22,7 @@ from tyro.extras import SubcommandApp
 
 from newton_stairs.authoring.robots import ROBOT_PRESETS, BipedParams, WheeledBipedParams
 from newton_stairs.authoring.stairs import STAIRS_PRESETS, StairsParams
-from newton_stairs.config import USD_ASSETS, ConfigError
+from newton_stairs.config import USD_ASSETS, AlgoCfg, AlgoName, ConfigError, TaskName
 
 app = SubcommandApp()
 assets_app = SubcommandApp()
@@ -50,6 +52,81 @@ def demo(
 
     results, timing = run_rollout(num_worlds, seconds, speed, riser_heights, device=device)
     print(format_results(results, timing, speed))
+    return 0
+
+
+DEFAULT_ALGO = AlgoCfg()
+
+PRESETS = {
+    "gpu": {"num_envs": 4096, "max_iterations": 1500},
+    "cpu-smoke": {"num_envs": 8, "max_iterations": 2},
+}
+"""Training presets: a full GPU run, and a CPU smoke run of a couple of iterations."""
+
+
+@app.command(name="train")
+def train_cmd(
+    task: TaskName = "wheeled-stairs",
+    algo: AlgoName = "ppo",
+    preset: Literal["gpu", "cpu-smoke"] = "gpu",
+    num_envs: int | None = None,
+    max_iterations: int | None = None,
+    seed: int = 0,
+    device: str = "auto",
+    teacher_checkpoint: Path | None = None,
+    run_dir: Path | None = None,
+    save_interval: int = 100,
+    algo_cfg: AlgoCfg = DEFAULT_ALGO,
+) -> int:
+    """Trains a policy with rsl-rl (PPO, the wheels-held teacher, uniform or contact-gated PPO-BC).
+
+    Args:
+        task: Task to train (the teacher algo trains wheeled-stairs-teacher).
+        algo: ppo | teacher | ppo-bc | gated-ppo-bc.
+        preset: Sizes for a full GPU run or a CPU smoke run; --num-envs / --max-iterations override them.
+        num_envs: Parallel worlds.
+        max_iterations: Total PPO iterations of the run (a resumed run continues up to this count).
+        seed: Seed of the env and torch.
+        device: "auto" (cuda:0 if present, else cpu), "cpu" or "cuda:N".
+        teacher_checkpoint: Frozen teacher checkpoint (model_<it>.pt of a teacher run) for ppo-bc / gated-ppo-bc.
+        run_dir: Run folder; default runs/<task>/<algo>/seed<seed>. A folder with checkpoints is resumed.
+        save_interval: Iterations between checkpoints.
+    """
+    from newton_stairs.runner import TrainCfg, train
+
+    sizes = PRESETS[preset] | {
+        k: v for k, v in {"num_envs": num_envs, "max_iterations": max_iterations}.items() if v is not None
+    }
+    cfg = TrainCfg(
+        task=task,
+        algo=algo,
+        seed=seed,
+        device=device,
+        teacher_checkpoint=teacher_checkpoint,
+        run_dir=run_dir,
+        save_interval=save_interval,
+        algo_cfg=algo_cfg,
+        **sizes,
+    )
+    run = train(cfg)
+    print(f"run folder: {run}")
+    return 0
+
+
+@app.command(name="export")
+def export_cmd(run_dir: tyro.conf.Positional[Path], checkpoint: Path | None = None, out: Path | None = None) -> int:
+    """Exports a run's actor to TorchScript (policy.pt) and ONNX (policy.onnx).
+
+    Args:
+        run_dir: A training run folder (holds config.json and model_<it>.pt).
+        checkpoint: Checkpoint to export; default: the run's newest.
+        out: Output folder; default: <run_dir>/exported.
+    """
+    from newton_stairs.runner import export_policy
+
+    files = export_policy(run_dir, checkpoint, out)
+    for path in files:
+        print(f"wrote {path}")
     return 0
 
 

@@ -410,3 +410,43 @@ TASKS = {
     "biped-stairs": biped_stairs,
 }
 """Task name -> preset function."""
+
+
+AlgoName = Literal["ppo", "teacher", "ppo-bc", "gated-ppo-bc"]
+
+
+@dataclass(frozen=True)
+class AlgoCfg:
+    """PPO (rsl-rl) and the PPO-BC extension; defaults follow the seeds (MLP [512, 256, 128], ReLU)."""
+
+    hidden_dims: tuple[int, ...] = (512, 256, 128)
+    activation: str = "relu"
+    init_noise_std: float = 1.0
+    num_steps_per_env: int = 24
+    num_learning_epochs: int = 5
+    num_mini_batches: int = 4
+    learning_rate: float = 1.0e-3
+    entropy_coef: float = 0.005
+    gamma: float = 0.99
+    lam: float = 0.95
+    clip_param: float = 0.2
+    desired_kl: float = 0.01
+    max_grad_norm: float = 1.0
+    obs_normalization: bool = True
+    lambda_ppo: float = 1.0
+    """Weight of the PPO loss (contact-guided seed, eq. 7)."""
+    lambda_bc: float = 1.0
+    """Weight of the behaviour-cloning loss (eq. 7)."""
+    symmetry: bool = False
+    """rsl-rl's symmetry extension with the mirror loss (prior-knowledge seed, eq. 9)."""
+    symmetry_coef: float = 0.5
+    """w of eq. 9."""
+
+    def __post_init__(self):
+        check(len(self.hidden_dims) > 0 and min(self.hidden_dims) > 0, "algo_cfg.hidden_dims", "must be positive sizes")
+        check(self.num_steps_per_env > 0, "algo_cfg.num_steps_per_env", f"must be > 0, got {self.num_steps_per_env}")
+        check(self.num_mini_batches > 0, "algo_cfg.num_mini_batches", f"must be > 0, got {self.num_mini_batches}")
+        check(self.learning_rate > 0, "algo_cfg.learning_rate", f"must be > 0, got {self.learning_rate}")
+        check(self.lambda_ppo >= 0, "algo_cfg.lambda_ppo", f"must be >= 0, got {self.lambda_ppo}")
+        check(self.lambda_bc >= 0, "algo_cfg.lambda_bc", f"must be >= 0, got {self.lambda_bc}")
+        check(self.symmetry_coef >= 0, "algo_cfg.symmetry_coef", f"must be >= 0, got {self.symmetry_coef}")

@@ -1,0 +1,234 @@
+"""Training runs: our config -> rsl-rl's dict, run folders, atomic checkpoints, resume, export.
+
+A run folder ``runs/<task>/<algo>/<name>/`` holds ``config.json`` (the resolved config), rsl-rl's
+TensorBoard logs and ``model_<iteration>.pt`` checkpoints (written to a temporary file and renamed, so an
+interrupted run never leaves a truncated checkpoint). Starting ``train`` again on the same folder resumes
+from its newest checkpoint and continues the iteration count.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from newton_stairs.config import REPO_ROOT, TASKS, AlgoCfg, AlgoName, EnvCfg, check
+
+ALGO_TASK = {"teacher": "wheeled-stairs-teacher"}
+"""Algorithms that train on a task of their own: the teacher learns with the wheels held."""
+
+
+@dataclass(frozen=True)
+class TrainCfg:
+    """One training run."""
+
+    task: str = "wheeled-stairs"
+    algo: AlgoName = "ppo"
+    num_envs: int = 4096
+    max_iterations: int = 1500
+    seed: int = 0
+    device: str = "auto"
+    """"auto" takes cuda:0 when a GPU is present, else cpu."""
+    teacher_checkpoint: Path | None = None
+    """Frozen teacher for ppo-bc / gated-ppo-bc (a checkpoint of a teacher run)."""
+    run_dir: Path | None = None
+    """None: runs/<task>/<algo>/seed<seed>; an existing folder with checkpoints is resumed."""
+    save_interval: int = 100
+    algo_cfg: AlgoCfg = AlgoCfg()
+
+    def __post_init__(self):
+        check(self.task in TASKS, "task", f"must be one of {', '.join(TASKS)}, got {self.task!r}")
+        check(self.num_envs > 0, "num_envs", f"must be > 0, got {self.num_envs}")
+        check(self.max_iterations > 0, "max_iterations", f"must be > 0, got {self.max_iterations}")
+        check(self.save_interval > 0, "save_interval", f"must be > 0, got {self.save_interval}")
+        if self.algo in ("ppo-bc", "gated-ppo-bc"):
+            check(
+                self.task == "wheeled-stairs", "task", f"{self.algo} trains the wheeled-stairs student, got {self.task}"
+            )
+            check(self.teacher_checkpoint is not None, "teacher_checkpoint", f"is required by --algo {self.algo}")
+            check(
+                Path(self.teacher_checkpoint).is_file(),
+                "teacher_checkpoint",
+                f"no such file: {self.teacher_checkpoint}",
+            )
+        if self.algo == "teacher":
+            check(
+                self.task in ("wheeled-stairs", "wheeled-stairs-teacher"), "task", "the teacher is the wheeled biped's"
+            )
+
+    @property
+    def env_task(self) -> str:
+        return ALGO_TASK.get(self.algo, self.task)
+
+    @property
+    def resolved_run_dir(self) -> Path:
+        if self.run_dir is not None:
+            return Path(self.run_dir)
+        return REPO_ROOT / "runs" / self.env_task / self.algo / f"seed{self.seed}"
+
+
+def resolve_device(device: str) -> str:
+    if device != "auto":
+        return device
+    import warp as wp
+
+    return "cuda:0" if wp.is_cuda_available() else "cpu"
+
+
+def env_cfg_for(cfg: TrainCfg) -> EnvCfg:
+    return dataclasses.replace(TASKS[cfg.env_task](), num_envs=cfg.num_envs, seed=cfg.seed)
+
+
+def to_rsl_rl_cfg(cfg: TrainCfg, env_cfg: EnvCfg) -> dict:
+    """The one conversion of our config to rsl-rl-lib 5.5.1's runner dictionary."""
+    a = cfg.algo_cfg
+    algorithm = {
+        "class_name": "PPO",
+        "num_learning_epochs": a.num_learning_epochs,
+        "num_mini_batches": a.num_mini_batches,
+        "learning_rate": a.learning_rate,
+        "entropy_coef": a.entropy_coef,
+        "gamma": a.gamma,
+        "lam": a.lam,
+        "clip_param": a.clip_param,
+        "desired_kl": a.desired_kl,
+        "max_grad_norm": a.max_grad_norm,
+        "schedule": "adaptive",
+    }
+    if cfg.algo in ("ppo-bc", "gated-ppo-bc"):
+        algorithm |= {
+            "class_name": "newton_stairs.algorithms.ppo_bc:PPOBC",
+            "lambda_ppo": a.lambda_ppo,
+            "lambda_bc": a.lambda_bc,
+            "bc_mode": "gated" if cfg.algo == "gated-ppo-bc" else "uniform",
+            "teacher_checkpoint": str(cfg.teacher_checkpoint),
+        }
+    if a.symmetry:
+        algorithm["symmetry_cfg"] = {
+            "data_augmentation_func": "newton_stairs.algorithms.symmetry:mirror_augmentation",
+            "use_data_augmentation": False,
+            "use_mirror_loss": True,
+            "mirror_loss_coeff": a.symmetry_coef,
+        }
+    model = {"hidden_dims": list(a.hidden_dims), "activation": a.activation, "obs_normalization": a.obs_normalization}
+    return {
+        "algorithm": algorithm,
+        "actor": model
+        | {
+            "class_name": "MLPModel",
+            "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": a.init_noise_std},
+        },
+        "critic": model | {"class_name": "MLPModel"},
+        # asymmetric actor-critic: the critic also reads the privileged groups
+        "obs_groups": {"actor": ["policy"], "critic": ["policy", "critic", "contact"]},
+        "num_steps_per_env": a.num_steps_per_env,
+        "save_interval": cfg.save_interval,
+        "logger": "tensorboard",
+        "seed": cfg.seed,
+    }
+
+
+def latest_checkpoint(run_dir: Path) -> Path | None:
+    """The ``model_<iteration>.pt`` with the highest iteration in ``run_dir``, if any."""
+    found = [
+        (int(m.group(1)), p)
+        for p in Path(run_dir).glob("model_*.pt")
+        if (m := re.fullmatch(r"model_(\d+)\.pt", p.name))
+    ]
+    return max(found)[1] if found else None
+
+
+def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
+    """An rsl-rl OnPolicyRunner whose checkpoints are written atomically."""
+    import torch
+    from rsl_rl.runners import OnPolicyRunner
+
+    class AtomicRunner(OnPolicyRunner):
+        def save(self, path: str, infos: dict | None = None) -> None:
+            saved = self.alg.save()
+            saved["iter"] = self.current_learning_iteration
+            saved["infos"] = infos
+            tmp = f"{path}.tmp"
+            torch.save(saved, tmp)
+            os.replace(tmp, path)  # atomic on POSIX: readers see the old file or the whole new one
+            self.logger.save_model(path, self.current_learning_iteration)
+
+    return AtomicRunner(
+        env, to_rsl_rl_cfg(cfg, env.cfg), log_dir=None if log_dir is None else str(log_dir), device=device
+    )
+
+
+def train(cfg: TrainCfg, progress=print) -> Path:
+    """Trains (or resumes) a run; returns the run folder."""
+    import torch
+
+    from newton_stairs.env import StairsEnv
+
+    device = resolve_device(cfg.device)
+    run_dir = cfg.resolved_run_dir
+    run_dir.mkdir(parents=True, exist_ok=True)
+    torch.manual_seed(cfg.seed)
+    env_cfg = env_cfg_for(cfg)
+    env = StairsEnv(env_cfg, device)
+    runner = make_runner(cfg, env, run_dir, device)
+    resume = latest_checkpoint(run_dir)
+    if resume is not None:
+        runner.load(str(resume), map_location=device)
+        # a checkpoint stores the index of its last finished iteration: continue with the next one
+        runner.current_learning_iteration += 1
+        progress(f"resumed {resume}: continuing at iteration {runner.current_learning_iteration}")
+    (run_dir / "config.json").write_text(json.dumps(_jsonable({"train": cfg, "env": env_cfg}), indent=2) + "\n")
+    remaining = cfg.max_iterations - runner.current_learning_iteration
+    if remaining > 0:
+        runner.learn(num_learning_iterations=remaining, init_at_random_ep_len=resume is None)
+    return run_dir
+
+
+def _jsonable(value):
+    if dataclasses.is_dataclass(value):
+        return {f.name: _jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def load_run_config(run_dir: Path) -> tuple[TrainCfg, dict]:
+    """The TrainCfg (and the raw env section) written into a run folder's config.json."""
+    path = Path(run_dir) / "config.json"
+    check(path.is_file(), "run_dir", f"{run_dir} has no config.json (not a training run folder)")
+    raw = json.loads(path.read_text())
+    train_raw = dict(raw["train"])
+    train_raw["algo_cfg"] = AlgoCfg(
+        **{k: tuple(v) if isinstance(v, list) else v for k, v in train_raw["algo_cfg"].items()}
+    )
+    for key in ("teacher_checkpoint", "run_dir"):
+        train_raw[key] = Path(train_raw[key]) if train_raw[key] is not None else None
+    if train_raw["teacher_checkpoint"] is not None and not train_raw["teacher_checkpoint"].is_file():
+        train_raw["teacher_checkpoint"] = None  # not needed to rebuild the student for export or evaluation
+        train_raw["algo"] = "ppo"
+    return TrainCfg(**train_raw), raw["env"]
+
+
+def export_policy(run_dir: Path, checkpoint: Path | None = None, out: Path | None = None) -> list[Path]:
+    """Writes the run's actor as TorchScript and ONNX; returns the files."""
+    from newton_stairs.env import StairsEnv
+
+    cfg, _ = load_run_config(run_dir)
+    checkpoint = checkpoint or latest_checkpoint(run_dir)
+    check(checkpoint is not None and Path(checkpoint).is_file(), "checkpoint", f"no checkpoint found in {run_dir}")
+    # a one-world CPU env gives the observation shapes the actor was built for
+    cfg = dataclasses.replace(cfg, num_envs=1, device="cpu", run_dir=Path(run_dir))
+    env = StairsEnv(env_cfg_for(cfg), "cpu")
+    runner = make_runner(cfg, env, None, "cpu")
+    runner.load(str(checkpoint), map_location="cpu")
+    out = Path(out) if out is not None else Path(run_dir) / "exported"
+    runner.export_policy_to_jit(str(out), "policy.pt")
+    runner.export_policy_to_onnx(str(out), "policy.onnx")
+    return [out / "policy.pt", out / "policy.onnx"]

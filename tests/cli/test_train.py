@@ -1,0 +1,99 @@
+"""newton-stairs train / export on CPU: checkpoints, resume, export round trip, bad values."""
+
+import json
+
+import pytest
+import torch
+
+from newton_stairs.cli import main
+
+pytestmark = pytest.mark.slow
+
+SMALL = ["--preset", "cpu-smoke", "--num-envs", "4", "--device", "cpu", "--algo-cfg.num-steps-per-env", "8"]
+SMALL += ["--algo-cfg.hidden-dims", "32", "32"]
+
+
+@pytest.fixture(scope="module")
+def teacher_run(tmp_path_factory):
+    run = tmp_path_factory.mktemp("runs") / "teacher"
+    assert main(["train", "--algo", "teacher", "--run-dir", str(run), *SMALL]) == 0
+    return run
+
+
+def test_teacher_train_writes_checkpoints_and_config(teacher_run):
+    assert {p.name for p in teacher_run.glob("model_*.pt")} == {"model_0.pt", "model_1.pt"}
+    assert not list(teacher_run.glob("*.tmp"))  # atomic writes leave no temporary files
+    config = json.loads((teacher_run / "config.json").read_text())
+    assert config["train"]["algo"] == "teacher" and config["env"]["task"] == "wheeled-stairs-teacher"
+    assert config["env"]["hold_wheels"] is True
+    saved = torch.load(teacher_run / "model_1.pt", weights_only=False)
+    assert saved["iter"] == 1
+
+
+def test_resume_continues_the_iteration_count(tmp_path, teacher_run, capsys):
+    run = tmp_path / "ppo"
+    assert main(["train", "--algo", "ppo", "--run-dir", str(run), *SMALL]) == 0
+    assert (
+        main(["train", "--algo", "ppo", "--run-dir", str(run), *SMALL, "--max-iterations", "4", "--save-interval", "1"])
+        == 0
+    )
+    assert "continuing at iteration 2" in capsys.readouterr().out
+    names = {p.name for p in run.glob("model_*.pt")}
+    assert {"model_1.pt", "model_2.pt", "model_3.pt"} <= names
+    assert torch.load(run / "model_3.pt", weights_only=False)["iter"] == 3
+
+
+def test_export_loads_back_and_gives_the_same_actions(teacher_run, tmp_path):
+    from newton_stairs.env import StairsEnv
+    from newton_stairs.runner import env_cfg_for, latest_checkpoint, load_run_config, make_runner
+
+    out = tmp_path / "exported"
+    assert main(["export", str(teacher_run), "--out", str(out)]) == 0
+    assert (out / "policy.pt").is_file() and (out / "policy.onnx").is_file()
+    cfg, _ = load_run_config(teacher_run)
+    env = StairsEnv(env_cfg_for(cfg), "cpu")
+    runner = make_runner(cfg, env, None, "cpu")
+    runner.load(str(latest_checkpoint(teacher_run)), map_location="cpu")
+    policy = runner.get_inference_policy("cpu")
+    obs = env.get_observations()
+    jit = torch.jit.load(str(out / "policy.pt"))
+    with torch.inference_mode():
+        expected = policy(obs)
+        got = jit(obs["policy"])
+    torch.testing.assert_close(got, expected)
+    assert expected.shape == (cfg.num_envs, 6)
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["train", "--num-envs", "0"], "error: --num-envs must be > 0, got 0"),
+        (["train", "--algo", "ppo-bc"], "error: --teacher-checkpoint is required by --algo ppo-bc"),
+        (
+            ["train", "--algo", "ppo-bc", "--teacher-checkpoint", "/nonexistent.pt"],
+            "error: --teacher-checkpoint no such file",
+        ),
+        (["train", "--algo-cfg.lambda-bc", "-1"], "error: --algo-cfg.lambda-bc must be >= 0, got -1.0"),
+    ],
+)
+def test_impossible_values_exit_2_naming_the_flag(argv, message, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(message), err
+
+
+@pytest.mark.parametrize("algo", ["ppo-bc", "gated-ppo-bc"])
+def test_students_train_with_the_frozen_teacher(algo, teacher_run, tmp_path):
+    run = tmp_path / algo
+    teacher = teacher_run / "model_1.pt"
+    assert main(["train", "--algo", algo, "--teacher-checkpoint", str(teacher), "--run-dir", str(run), *SMALL]) == 0
+    saved = torch.load(run / "model_1.pt", weights_only=False)
+    assert saved["iter"] == 1 and saved["teacher_checkpoint"] == str(teacher.resolve())
+    assert saved["actor_state_dict"]["mlp.4.weight"].shape[0] == 8  # the student drives all 8 DoF
+
+
+def test_biped_ppo_with_symmetry_trains(tmp_path):
+    run = tmp_path / "biped"
+    argv = ["train", "--task", "biped-stairs", "--algo", "ppo", "--run-dir", str(run), *SMALL]
+    assert main([*argv, "--algo-cfg.symmetry"]) == 0
+    assert (run / "model_1.pt").is_file()
