@@ -135,8 +135,8 @@ class StairsEnv(VecEnv):
         self.last_actions = zeros((n, a))
         default_rows = np.tile(np.asarray(robot.default_joint_pos, np.float32), (n, 1))
         self.joint_default = wp.array(default_rows, dtype=wp.float32, device=d)
-        lower = np.array([model.joint_limit_lower.numpy()[k] for k in dof_of], np.float32)
-        upper = np.array([model.joint_limit_upper.numpy()[k] for k in dof_of], np.float32)
+        lower = model.joint_limit_lower.numpy()[dof_of].astype(np.float32)
+        upper = model.joint_limit_upper.numpy()[dof_of].astype(np.float32)
         mid, half = (upper + lower) / 2, (upper - lower) / 2
         soft = 0.9  # legged_gym's soft_dof_pos_limit: penalise the outer 10 % of each range
         self.soft_lower = wp.array(np.tile(mid - soft * half, (n, 1)), dtype=wp.float32, device=d)
