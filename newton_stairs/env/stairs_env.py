@@ -34,7 +34,7 @@ import dataclasses
 import numpy as np
 from rsl_rl.env import VecEnv
 
-from newton_stairs.config import EnvCfg
+from newton_stairs.config import EnvCfg, check
 from newton_stairs.terrain import StairTerrain
 
 WHEELS = ("left_wheel", "right_wheel")
@@ -77,6 +77,17 @@ class StairsEnv(VecEnv):
         from newton_stairs.kernels.rewards import CONTACT_GUIDED_TERMS, prior_knowledge_term_names
         from newton_stairs.scene import Scene
 
+        r = cfg.rewards
+        preset_terms = (
+            CONTACT_GUIDED_TERMS if r.preset == "contact_guided" else prior_knowledge_term_names(r.torque_term)
+        )
+        weights = dict(r.weights)
+        unknown = sorted(set(weights) - set(preset_terms))
+        check(
+            not unknown,
+            "rewards.weights",
+            f"has unknown term(s) {', '.join(unknown)} for preset {r.preset} (terms: {', '.join(preset_terms)})",
+        )
         self.cfg = cfg
         self.wp_device = wp.get_device(device)
         self.device = "cuda:" + str(self.wp_device.ordinal) if self.wp_device.is_cuda else "cpu"
@@ -192,17 +203,6 @@ class StairsEnv(VecEnv):
         self.spawn_q = wp.array(model.joint_q.numpy()[: self.coords], dtype=wp.float32, device=d)
 
         # --- rewards -------------------------------------------------------------------------------
-        r = cfg.rewards
-        preset_terms = (
-            CONTACT_GUIDED_TERMS if r.preset == "contact_guided" else prior_knowledge_term_names(r.torque_term)
-        )
-        weights = dict(r.weights)
-        unknown = sorted(set(weights) - set(preset_terms))
-        if unknown:
-            raise ValueError(
-                f"rewards.weights: unknown term(s) {', '.join(unknown)} for preset {r.preset} "
-                f"(terms: {', '.join(preset_terms)})"
-            )
         self.reward_terms = preset_terms
         self.reward_weights = f32([weights.get(t, 0.0) * self.dt for t in preset_terms])
         self.reward_values = zeros((n, len(preset_terms)))

@@ -209,3 +209,11 @@ def test_observations_acted_on_survive_the_next_step(envs):
         assert torch.equal(obs_t[name], snapshot[name]), name
     assert not torch.equal(obs_next["policy"], snapshot["policy"])
     assert env.get_observations() is obs_next
+
+
+def test_unknown_reward_term_is_a_config_error_before_the_scene_is_built():
+    from newton_stairs.config import ConfigError, RewardCfg
+
+    cfg = dataclasses.replace(wheeled_stairs(), rewards=RewardCfg(weights=(("feet_air_time", -1.0),)))
+    with pytest.raises(ConfigError, match="unknown term"):
+        StairsEnv(cfg, "cpu")
