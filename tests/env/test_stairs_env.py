@@ -217,3 +217,35 @@ def test_unknown_reward_term_is_a_config_error_before_the_scene_is_built():
     cfg = dataclasses.replace(wheeled_stairs(), rewards=RewardCfg(weights=(("feet_air_time", -1.0),)))
     with pytest.raises(ConfigError, match="unknown term"):
         StairsEnv(cfg, "cpu")
+
+
+def test_domain_randomization_draws_per_world_values_and_pushes():
+    from newton_stairs.config import DomainRandCfg
+
+    dr = DomainRandCfg(
+        friction_range=(0.4, 1.2),
+        added_base_mass=(1.0, 2.0),
+        motor_gain_scale=(0.8, 1.2),
+        push_interval_s=0.04,
+        push_velocity=0.5,
+    )
+    env = make(num_envs=4, domain_rand=dr)
+    base = make(num_envs=4)
+    model, ref = env.scene.model, base.scene.model
+    friction = env.friction.numpy()
+    assert np.all((friction >= 0.4) & (friction <= 1.2)) and np.unique(friction).size == 4
+    mu, world = model.shape_material_mu.numpy(), model.shape_world.numpy()
+    np.testing.assert_allclose(mu, friction[world], rtol=1e-6)  # every shape of a world gets its friction
+    bodies = model.body_count // 4
+    added = model.body_mass.numpy()[::bodies] - ref.body_mass.numpy()[::bodies]
+    assert np.all((added >= 1.0) & (added <= 2.0))
+    scale = model.joint_target_ke.numpy().reshape(4, -1)[:, 6] / ref.joint_target_ke.numpy().reshape(4, -1)[:, 6]
+    assert np.all((scale >= 0.8) & (scale <= 1.2)) and np.unique(scale.round(6)).size == 4
+    # pushes every 2 control steps: the base's lateral velocity departs from the unpushed env's
+    vy, vy_ref = [], []
+    for _ in range(4):
+        env.step(torch.zeros(4, env.num_actions))
+        base.step(torch.zeros(4, base.num_actions))
+        vy.append(world_view(env, env.scene.state_0.joint_qd)[:, 1].clone())
+        vy_ref.append(world_view(base, base.scene.state_0.joint_qd)[:, 1].clone())
+    assert (torch.stack(vy) - torch.stack(vy_ref)).abs().max() > 0.05
