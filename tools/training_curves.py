@@ -4,7 +4,7 @@
         --out results/gpu_short_runs
 
 Reads rsl-rl's event files (``Train/mean_reward``, ``Perf/total_fps``, ``Loss/bc`` ...) with TensorBoard's
-own reader; needs matplotlib for the chart (``pip install matplotlib``).
+own reader; the chart needs matplotlib (``pip install -e .[plots]``).
 """
 
 from __future__ import annotations
