@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from newton_stairs.config import REPO_ROOT, TASKS, AlgoCfg, AlgoName, EnvCfg, check
+from newton_stairs.config import REPO_ROOT, TASKS, AlgoCfg, AlgoName, ConfigError, EnvCfg, check
 
 ALGO_TASK = {"teacher": "wheeled-stairs-teacher"}
 """Algorithms that train on a task of their own: the teacher learns with the wheels held."""
@@ -165,6 +165,7 @@ def train(cfg: TrainCfg, progress=print) -> Path:
     """Trains (or resumes) a run; returns the run folder."""
     import torch
 
+    from newton_stairs.algorithms.ppo_bc import TeacherCheckpointError
     from newton_stairs.env import StairsEnv
 
     device = resolve_device(cfg.device)
@@ -173,7 +174,11 @@ def train(cfg: TrainCfg, progress=print) -> Path:
     torch.manual_seed(cfg.seed)
     env_cfg = env_cfg_for(cfg)
     env = StairsEnv(env_cfg, device)
-    runner = make_runner(cfg, env, run_dir, device)
+    try:
+        runner = make_runner(cfg, env, run_dir, device)
+    except TeacherCheckpointError as err:
+        # one line on the CLI before any training: "error: --teacher-checkpoint teacher checkpoint X: ..."
+        raise ConfigError("teacher_checkpoint", str(err)) from err
     resume = latest_checkpoint(run_dir)
     if resume is not None:
         runner.load(str(resume), map_location=device)

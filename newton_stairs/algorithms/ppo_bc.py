@@ -49,6 +49,10 @@ BC_WEIGHT_GROUP = "bc_weight"
 BCMode = Literal["uniform", "gated"]
 
 
+class TeacherCheckpointError(ValueError):
+    """A teacher checkpoint that is missing or does not fit the env (one line, naming the file)."""
+
+
 def bc_loss_per_sample(student_mean: torch.Tensor, teacher_mean: torch.Tensor) -> torch.Tensor:
     """L_bc of eq. 1 for each sample: the squared L2 norm of the difference. Shapes (batch, k) -> (batch,)."""
     return (student_mean - teacher_mean).square().sum(dim=-1)
@@ -62,7 +66,7 @@ def load_teacher(
     ``OnPolicyRunner.save`` writes the actor's weights under ``"actor_state_dict"`` (keys ``mlp.<i>.weight``,
     ``mlp.<i>.bias``, ``obs_normalizer._mean``/``_var``/``_std``/``count``, ``distribution.std_param``) but not its
     architecture (the activation leaves no weights), so the model is built from ``model_cfg`` and the checkpoint must
-    fit it exactly. Each misfit raises a one-line ``ValueError`` naming the file.
+    fit it exactly. Each misfit raises a one-line ``TeacherCheckpointError`` naming the file.
 
     Args:
         path: Checkpoint of the teacher run.
@@ -78,17 +82,19 @@ def load_teacher(
     path = Path(path)
     where = f"teacher checkpoint {path}"
     if not path.is_file():
-        raise ValueError(f"{where}: no such file")
+        raise TeacherCheckpointError(f"{where}: no such file")
     if TEACHER_GROUP not in obs.keys():
-        raise ValueError(f"{where}: the env has no '{TEACHER_GROUP}' observation group (it has {list(obs.keys())})")
+        raise TeacherCheckpointError(
+            f"{where}: the env has no '{TEACHER_GROUP}' observation group (it has {list(obs.keys())})"
+        )
     try:
         # rsl-rl's OnPolicyRunner.load reads its checkpoints with weights_only=False; the same trust applies here
         checkpoint = torch.load(path, map_location=device, weights_only=False)
     except (RuntimeError, OSError, EOFError, pickle.UnpicklingError) as error:
-        raise ValueError(f"{where}: not a torch checkpoint ({type(error).__name__})") from error
+        raise TeacherCheckpointError(f"{where}: not a torch checkpoint ({type(error).__name__})") from error
     saved = checkpoint.get("actor_state_dict") if isinstance(checkpoint, dict) else None
     if saved is None:
-        raise ValueError(f"{where}: no 'actor_state_dict' (not written by rsl-rl's OnPolicyRunner.save)")
+        raise TeacherCheckpointError(f"{where}: no 'actor_state_dict' (not written by rsl-rl's OnPolicyRunner.save)")
     model_class, model_kwargs = resolve_class(model_cfg)
     teacher = model_class(obs, {TEACHER_GROUP: [TEACHER_GROUP]}, TEACHER_GROUP, num_actions, **model_kwargs)
     _check_teacher_state(where, saved, teacher.state_dict(), obs[TEACHER_GROUP].shape[-1], num_actions)
@@ -105,24 +111,26 @@ def _check_teacher_state(where: str, saved: dict, built: dict, teacher_obs_dim: 
 
     saved_linear, built_linear = linear_weights(saved), linear_weights(built)
     if not saved_linear:
-        raise ValueError(f"{where}: its actor_state_dict has no MLP layers (mlp.<i>.weight)")
+        raise TeacherCheckpointError(f"{where}: its actor_state_dict has no MLP layers (mlp.<i>.weight)")
     inputs = saved[saved_linear[0]].shape[-1]
     if inputs != teacher_obs_dim:
-        raise ValueError(f"{where}: actor expects {inputs} inputs, the env's teacher group has {teacher_obs_dim}")
+        raise TeacherCheckpointError(
+            f"{where}: actor expects {inputs} inputs, the env's teacher group has {teacher_obs_dim}"
+        )
     outputs, expected = saved[saved_linear[-1]].shape[0], built[built_linear[-1]].shape[0]
     if outputs != expected:
-        raise ValueError(
+        raise TeacherCheckpointError(
             f"{where}: actor has {outputs} outputs, a teacher of bc_action_dims={num_actions} actions has {expected}"
         )
     missing, unexpected = sorted(built.keys() - saved.keys()), sorted(saved.keys() - built.keys())
     if missing or unexpected:
-        raise ValueError(
+        raise TeacherCheckpointError(
             f"{where}: actor does not fit teacher_cfg (missing {missing}, unexpected {unexpected}); "
             "set algorithm.teacher_cfg to the teacher run's actor config"
         )
     for key, value in built.items():
         if saved[key].shape != value.shape:
-            raise ValueError(
+            raise TeacherCheckpointError(
                 f"{where}: {key} has shape {tuple(saved[key].shape)}, teacher_cfg builds {tuple(value.shape)}; "
                 "set algorithm.teacher_cfg to the teacher run's actor config"
             )

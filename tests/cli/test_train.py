@@ -97,3 +97,15 @@ def test_biped_ppo_with_symmetry_trains(tmp_path):
     argv = ["train", "--task", "biped-stairs", "--algo", "ppo", "--run-dir", str(run), *SMALL]
     assert main([*argv, "--algo-cfg.symmetry"]) == 0
     assert (run / "model_1.pt").is_file()
+
+
+def test_mismatched_teacher_checkpoint_is_a_one_line_error_before_training(tmp_path, capsys):
+    student = tmp_path / "student"
+    assert main(["train", "--algo", "ppo", "--run-dir", str(student), *SMALL]) == 0
+    capsys.readouterr()
+    wrong = student / "model_1.pt"  # an 8-action student is no 6-action teacher
+    run = tmp_path / "bc"
+    assert main(["train", "--algo", "ppo-bc", "--teacher-checkpoint", str(wrong), "--run-dir", str(run), *SMALL]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"error: --teacher-checkpoint teacher checkpoint {wrong}"), err
+    assert not list(run.glob("model_*.pt"))
