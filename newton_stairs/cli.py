@@ -3,6 +3,7 @@
     newton-stairs demo                         # build the scene, short CPU rollout, print what happened
     newton-stairs train --task wheeled-stairs --algo teacher --preset cpu-smoke
     newton-stairs export runs/wheeled-stairs-teacher/teacher/seed0
+    newton-stairs eval --checkpoint runs/wheeled-stairs/ppo/seed0/model_1499.pt --checkpoint runs/.../model_1499.pt
     newton-stairs assets check FILE...         # every problem of each USD file at once (exit 2) or a summary
     newton-stairs assets author all            # re-author every committed USD file under usd_assets/
     newton-stairs assets author wheeled-biped --out my.usda --robot.thigh-length 0.25
@@ -13,6 +14,7 @@ Bad values give a one-line ``error: --flag ...`` on stderr and exit code 2.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
 from typing import Annotated, Literal
@@ -22,7 +24,8 @@ from tyro.extras import SubcommandApp
 
 from newton_stairs.authoring.robots import ROBOT_PRESETS, BipedParams, WheeledBipedParams
 from newton_stairs.authoring.stairs import STAIRS_PRESETS, StairsParams
-from newton_stairs.config import USD_ASSETS, AlgoCfg, AlgoName, ConfigError, TaskName
+from newton_stairs.config import REPO_ROOT, USD_ASSETS, AlgoCfg, AlgoName, ConfigError, TaskName, check
+from newton_stairs.evaluation import EvalCfg
 
 app = SubcommandApp()
 assets_app = SubcommandApp()
@@ -126,6 +129,78 @@ def export_cmd(run_dir: tyro.conf.Positional[Path], checkpoint: Path | None = No
 
     files = export_policy(run_dir, checkpoint, out)
     for path in files:
+        print(f"wrote {path}")
+    return 0
+
+
+DEFAULT_EVAL = EvalCfg()
+
+
+@app.command(name="eval")
+def eval_cmd(
+    checkpoint: Annotated[tuple[Path, ...], tyro.conf.UseAppendAction],
+    policy_name: Annotated[tuple[str, ...], tyro.conf.UseAppendAction] = (),
+    task: TaskName | None = None,
+    riser_heights: tuple[float, ...] = DEFAULT_EVAL.riser_heights,
+    episodes: int | None = None,
+    device: str = "auto",
+    out: Path = REPO_ROOT / "results" / "eval",
+    seed: int = DEFAULT_EVAL.seed,
+    tread_depth: float = DEFAULT_EVAL.tread_depth,
+    num_steps: int | None = DEFAULT_EVAL.num_steps,
+    lin_vel_x_range: tuple[float, float] | None = DEFAULT_EVAL.lin_vel_x_range,
+    episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
+    max_envs: int = DEFAULT_EVAL.max_envs,
+) -> int:
+    """Evaluates policies at fixed riser heights: success rate with a Wilson 95 % interval, falls, time to climb.
+
+    Writes eval.json, eval.md and eval.png into --out. Success: climbed past the last riser and no fall
+    until the episode's time-out (contact-guided seed).
+
+    Args:
+        checkpoint: Policy file, repeatable: rsl-rl model_<it>.pt of a run folder or exported TorchScript policy.pt.
+        policy_name: Name per --checkpoint, repeatable; default: <algo>/<run folder>[/model_<it>].
+        task: Task of a TorchScript policy outside a run folder; run checkpoints use their run's task.
+        riser_heights: Riser heights [m].
+        episodes: Episodes per height and policy; default 1000 on a GPU, 8 on the CPU.
+        device: "auto" (cuda:0 if present, else cpu), "cpu" or "cuda:N".
+        out: Output folder.
+        seed: Env seed (spawn noise, commands); the same for every policy.
+        tread_depth: Tread of every evaluated staircase [m].
+        num_steps: Risers per staircase; default: the task's; 1 = single step.
+        lin_vel_x_range: Forward speed commands [m/s]; default: the task's forward range.
+        episode_length_s: Episode length [s]; default: the task's.
+        max_envs: Parallel worlds at most.
+    """
+    from newton_stairs.evaluation import checkpoint_spec, evaluate_policies, format_markdown, write_report
+    from newton_stairs.runner import resolve_device
+
+    check(len(checkpoint) > 0, "checkpoint", "is required (repeat it for several policies)")
+    check(
+        len(policy_name) in (0, len(checkpoint)),
+        "policy_name",
+        f"needs one name per --checkpoint ({len(checkpoint)}), got {len(policy_name)}",
+    )
+    cfg = EvalCfg(
+        riser_heights=riser_heights,
+        episodes=episodes if episodes is not None else DEFAULT_EVAL.episodes,
+        seed=seed,
+        tread_depth=tread_depth,
+        num_steps=num_steps,
+        lin_vel_x_range=lin_vel_x_range,
+        episode_length_s=episode_length_s,
+        max_envs=max_envs,
+    )
+    names = policy_name or (None,) * len(checkpoint)
+    specs = [checkpoint_spec(path, name, task) for path, name in zip(checkpoint, names, strict=True)]
+    unique = [s.name for s in specs]
+    check(len(set(unique)) == len(unique), "policy_name", f"names must be unique, got {', '.join(unique)}")
+    device = resolve_device(device)  # after the checks: probing CUDA may print a warning
+    if episodes is None and not device.startswith("cuda"):
+        cfg = dataclasses.replace(cfg, episodes=8)
+    results = evaluate_policies(specs, cfg, device, progress=print)
+    print(format_markdown(results))
+    for path in write_report(results, out):
         print(f"wrote {path}")
     return 0
 

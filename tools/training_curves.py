@@ -4,7 +4,7 @@
         --out results/gpu_short_runs
 
 Reads rsl-rl's event files (``Train/mean_reward``, ``Perf/total_fps``, ``Loss/bc`` ...) with TensorBoard's
-own reader; the chart needs matplotlib (``pip install -e .[plots]``).
+own reader and draws the chart with matplotlib.
 """
 
 from __future__ import annotations

@@ -302,6 +302,17 @@ class StairsEnv(VecEnv):
     def get_observations(self):
         return self.obs
 
+    def reset(self, levels=None, seed: int | None = None):
+        """Resets every world (optionally onto the given terrain levels, with the random stream restarted at
+        ``seed``) and returns the observations. Training never needs it: worlds reset themselves when done."""
+        if levels is not None:
+            self.level.assign(np.asarray(levels, dtype=np.int32))
+        if seed is not None:
+            self.seed.assign(np.array([seed], dtype=np.int32))
+        self.reset_mask.fill_(1)
+        self._reset_and_observe()
+        return self.obs
+
     def step(self, actions):
         import warp as wp
 

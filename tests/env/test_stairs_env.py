@@ -105,9 +105,8 @@ def _teleport(env, world, x, z_over_terrain=None, vx=0.0):
 
 def test_terrain_curriculum_moves_levels_up_and_down():
     env = make(num_envs=2, terrain=TerrainCfg(init_level_max=3), episode_length_s=0.2)
-    env.level.assign(np.array([3, 3], np.int32))
-    env.reset_mask.fill_(1)
-    env._reset_and_observe()
+    env.reset(levels=[3, 3])
+    assert env.level.numpy().tolist() == [3, 3] and env.episode_length_buf.tolist() == [0, 0]
     # world 0 stands on the top landing (past the last riser); world 1 stays at the start
     landing_x = float(env.last_riser_x.numpy()[0]) + 0.6
     _teleport(env, 0, landing_x)

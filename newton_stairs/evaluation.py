@@ -1,0 +1,731 @@
+"""Stair-climbing evaluation: success rates with Wilson intervals, per riser height and policy.
+
+Success (contact-guided seed): "a trial was regarded as successful when the robot climbed the stair and
+maintained stable locomotion without falling during the remaining episode". One trial is one episode,
+which runs until its time-out or its termination:
+
+- climbed: the base passed the last riser while upright (the env's latched ``climbed`` flag,
+  ``kernels/metrics.py``);
+- success: climbed, and the episode ended by its time-out. A fall terminates the episode, so a fall before
+  or after climbing is a failure, and so is an episode that never reaches the top of the stairs;
+- fell: terminated before the time-out (tilt, base height, base or thigh contact); a world whose state
+  turned NaN/inf is terminated too, counted apart as ``nonfinite`` and, as any termination, a failure;
+- time to climb: control steps from the episode's start to the step ``climbed`` latched, times the dt.
+
+:func:`classify_episode` is the same rule in plain NumPy on a scripted trajectory (the reference the tests
+hold the env's latched flags to).
+
+Design: one env per task holds every evaluated height as a terrain level (``TerrainCfg(riser_heights=...,
+curriculum=False)``) with worlds assigned to heights round-robin, so all heights run in one pass and one
+graph. Every level gets the same tread (``EvalCfg.tread_depth``): the riser height is the only thing that
+varies, whatever set of heights is evaluated together (the training curriculum shortens treads with the
+level index). World ``w`` of height ``h`` owes a fixed quota of episodes (the height's episodes split
+evenly over its worlds) and only its first ``quota`` episodes count; a world that is done keeps running
+and its later episodes are discarded. Counting the first N episodes to finish instead would favour short
+episodes, i.e. falls. Each policy starts from a clean reset of every world with the same env seed, so the
+policies of one comparison meet the same first spawn states and commands. Host reads every step are fine
+here (this is not the training loop).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import statistics
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from newton_stairs.config import EnvCfg, check
+
+# =================================================================================================
+# statistics
+# =================================================================================================
+
+
+def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion (Wilson 1927; Brown, Cai & DasGupta 2001, eq. 4).
+
+    With p = successes / trials and z the two-sided normal quantile of ``confidence``:
+    ``(p + z^2 / 2n -+ z sqrt(p (1 - p) / n + z^2 / 4n^2)) / (1 + z^2 / n)``. Unlike the normal
+    approximation it stays inside [0, 1] and is not degenerate at 0 or n successes. ``trials == 0`` gives
+    the uninformative (0, 1).
+    """
+    for name, value in (("successes", successes), ("trials", trials)):
+        if isinstance(value, bool) or not isinstance(value, int | np.integer):
+            raise ValueError(f"{name} must be an integer, got {value!r}")
+    if trials < 0 or not 0 <= successes <= trials:
+        raise ValueError(f"need 0 <= successes <= trials, got successes={successes}, trials={trials}")
+    if not 0 < confidence < 1:
+        raise ValueError(f"confidence must be in (0, 1), got {confidence}")
+    if trials == 0:
+        return 0.0, 1.0
+    n, p = float(trials), successes / trials
+    z = statistics.NormalDist().inv_cdf(0.5 + confidence / 2)
+    z2 = z * z
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
+    # the bounds are exactly 0 (1) at 0 (n) successes; rounding must not move them off
+    low = 0.0 if successes == 0 else max(0.0, centre - half)
+    high = 1.0 if successes == trials else min(1.0, centre + half)
+    return low, high
+
+
+# =================================================================================================
+# the success rule on a scripted trajectory
+# =================================================================================================
+
+
+@dataclass(frozen=True)
+class EpisodeOutcome:
+    success: bool
+    climbed: bool
+    fell: bool
+    """Terminated before the time-out."""
+    climb_step: int | None
+    """1-based control step at which ``climbed`` latched (time to climb = climb_step * dt), None if never."""
+    length: int
+    """Control steps the episode lasted."""
+
+
+def classify_episode(
+    x_trace: Sequence[float],
+    upright_trace: Sequence[bool],
+    last_riser_x: float,
+    *,
+    climb_margin: float = 0.0,
+    terminated_at: int | None = None,
+) -> EpisodeOutcome:
+    """The success rule on one episode's per-step trace: the NumPy reference of the env's latched flags.
+
+    x_trace: base x after each control step [m], world frame. upright_trace: the upright test after each
+    step (tilt and base height, ``pose_is_upright``). The episode ends at the first step that is not upright
+    (a fall terminates it), at ``terminated_at`` (0-based step of a termination the pose does not show: a
+    base or thigh contact), or at the end of the trace (its time-out). ``climbed`` latches at the first
+    upright step with ``x >= last_riser_x + climb_margin``, as ``update_stair_progress_kernel`` does (a
+    NaN x never counts). Success = climbed and not fell.
+    """
+    x = np.asarray(x_trace, dtype=np.float64)
+    upright = np.asarray(upright_trace, dtype=bool)
+    if x.ndim != 1 or x.shape != upright.shape or x.size == 0:
+        raise ValueError(f"x_trace and upright_trace must be equal-length 1-D traces, got {x.shape}, {upright.shape}")
+    if terminated_at is not None and not 0 <= terminated_at < x.size:
+        raise ValueError(f"terminated_at must index the trace (0..{x.size - 1}), got {terminated_at}")
+    climb_step = None
+    for t in range(x.size):
+        if not upright[t]:
+            return EpisodeOutcome(False, climb_step is not None, True, climb_step, t + 1)
+        if climb_step is None and x[t] >= last_riser_x + climb_margin:
+            climb_step = t + 1
+        if t == terminated_at:
+            return EpisodeOutcome(False, climb_step is not None, True, climb_step, t + 1)
+    return EpisodeOutcome(climb_step is not None, climb_step is not None, False, climb_step, x.size)
+
+
+# =================================================================================================
+# configuration
+# =================================================================================================
+
+
+@dataclass(frozen=True)
+class EvalCfg:
+    """What an evaluation runs, apart from the policies. Field names are the ``newton-stairs eval`` flags."""
+
+    riser_heights: tuple[float, ...] = (0.05, 0.10, 0.15)
+    """Riser heights [m] (contact-guided seed, Table 1)."""
+    episodes: int = 1000
+    """Episodes (trials) per height and policy."""
+    seed: int = 0
+    """Env seed: spawn noise and commands."""
+    tread_depth: float = 0.50
+    """Tread of every evaluated level [m] (prior-knowledge seed: 0.5 m); a multiple of the height-grid cell."""
+    num_steps: int | None = None
+    """Risers per staircase; None keeps the task's (5); 1 is the single-step terrain."""
+    lin_vel_x_range: tuple[float, float] | None = None
+    """Forward speed commands [m/s]; None takes the task's range, or its upper bound when the range reaches
+    zero or below (biped-stairs trains from -0.5..0.5 m/s: a backward command never meets the stairs)."""
+    episode_length_s: float | None = None
+    """None keeps the task's (20 s)."""
+    max_envs: int = 4096
+    """Parallel worlds at most; fewer when height x episodes is smaller."""
+
+    def __post_init__(self):
+        check(len(self.riser_heights) > 0, "riser_heights", "needs at least one height")
+        for h in self.riser_heights:
+            check(0.05 <= h <= 0.50, "riser_heights", f"each must be in [0.05, 0.50] m, got {h}")
+        check(len(set(self.riser_heights)) == len(self.riser_heights), "riser_heights", "must not repeat a height")
+        check(self.episodes > 0, "episodes", f"must be > 0, got {self.episodes}")
+        check(0.25 <= self.tread_depth <= 0.50, "tread_depth", f"must be in [0.25, 0.50] m, got {self.tread_depth}")
+        check(self.num_steps is None or self.num_steps >= 1, "num_steps", f"must be >= 1, got {self.num_steps}")
+        if self.lin_vel_x_range is not None:
+            lo, hi = self.lin_vel_x_range
+            check(0 < lo <= hi, "lin_vel_x_range", f"must satisfy 0 < lo <= hi m/s, got {self.lin_vel_x_range}")
+        check(
+            self.episode_length_s is None or self.episode_length_s > 0,
+            "episode_length_s",
+            f"must be > 0, got {self.episode_length_s}",
+        )
+        check(
+            self.max_envs >= len(self.riser_heights),
+            "max_envs",
+            f"must be >= the number of riser heights ({len(self.riser_heights)}), got {self.max_envs}",
+        )
+
+    @property
+    def num_envs(self) -> int:
+        return min(len(self.riser_heights) * self.episodes, self.max_envs)
+
+
+def eval_env_cfg(task_cfg: EnvCfg, cfg: EvalCfg) -> EnvCfg:
+    """The task's env with one fixed level per evaluated height and no curricula."""
+    t, c = task_cfg.terrain, task_cfg.commands
+    cells = cfg.tread_depth / t.cell_size
+    check(
+        math.isclose(cells, round(cells), abs_tol=1e-6),
+        "tread_depth",
+        f"must be a multiple of the height-grid cell ({t.cell_size} m), got {cfg.tread_depth}",
+    )
+    if cfg.lin_vel_x_range is not None:
+        speed = cfg.lin_vel_x_range
+    else:
+        lo, hi = c.lin_vel_x_range
+        check(hi > 0, "lin_vel_x_range", f"is needed: task {task_cfg.task} commands no forward speed")
+        speed = (lo, hi) if lo > 0 else (hi, hi)
+    terrain = dataclasses.replace(
+        t,
+        riser_heights=tuple(cfg.riser_heights),
+        tread_range=(cfg.tread_depth, cfg.tread_depth),
+        num_steps=cfg.num_steps if cfg.num_steps is not None else t.num_steps,
+        curriculum=False,
+        init_level_max=0,
+    )
+    return dataclasses.replace(
+        task_cfg,
+        num_envs=cfg.num_envs,
+        seed=cfg.seed,
+        episode_length_s=task_cfg.episode_length_s if cfg.episode_length_s is None else cfg.episode_length_s,
+        terrain=terrain,
+        commands=dataclasses.replace(c, lin_vel_x_range=speed, curriculum=False),
+    )
+
+
+def world_quotas(num_envs: int, heights: int, episodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """(level, quota) per world: levels round-robin, each height's episodes split evenly over its worlds."""
+    levels = np.arange(num_envs) % heights
+    quotas = np.zeros(num_envs, dtype=np.int64)
+    for h in range(heights):
+        worlds = np.flatnonzero(levels == h)
+        quotas[worlds] = episodes // worlds.size + (np.arange(worlds.size) < episodes % worlds.size)
+    return levels.astype(np.int32), quotas
+
+
+# =================================================================================================
+# policies
+# =================================================================================================
+
+
+@dataclass(frozen=True)
+class PolicySpec:
+    """One policy to evaluate: a ready callable, or a checkpoint loaded onto the evaluation env."""
+
+    name: str
+    task_cfg: EnvCfg
+    policy: Callable | None = None
+    """obs TensorDict -> actions; a TorchScript module is given ``obs["policy"]``."""
+    checkpoint: Path | None = None
+    """rsl-rl ``model_<it>.pt`` of a run folder or an exported TorchScript ``policy.pt``."""
+    method: str = ""
+    """Label that groups seeds of one method (the run's algo); default: the name."""
+
+
+def as_policy(module) -> Callable:
+    """obs TensorDict -> actions for an rsl-rl inference policy, a TorchScript module or any callable."""
+    import torch
+
+    if isinstance(module, torch.jit.ScriptModule):
+        return lambda obs: module(obs["policy"])
+    return module
+
+
+def is_torchscript(path: Path) -> bool:
+    """A TorchScript archive holds its code (``<archive>/code/``); an rsl-rl checkpoint is a pickled dict."""
+    import zipfile
+
+    if not zipfile.is_zipfile(path):
+        return False
+    with zipfile.ZipFile(path) as archive:
+        return any("/code/" in f"/{name}" for name in archive.namelist())
+
+
+def run_folder_of(path: Path) -> Path | None:
+    """The training run folder a checkpoint belongs to (``<run>/model_<it>.pt`` or
+    ``<run>/exported/policy.pt``), if its ``config.json`` is there."""
+    for folder in (path.parent, path.parent.parent):
+        if (folder / "config.json").is_file():
+            return folder
+    return None
+
+
+def checkpoint_spec(path: Path, name: str | None = None, task: str | None = None) -> PolicySpec:
+    """A PolicySpec for a checkpoint file; its task comes from its run folder, else from ``task``.
+
+    Raises ConfigError (``--checkpoint``, ``--task``) for a missing file, a run checkpoint without its
+    ``config.json``, a TorchScript policy outside a run folder without ``task``, or a ``task`` that
+    contradicts the run's.
+    """
+    from newton_stairs.config import TASKS
+    from newton_stairs.runner import load_run_config
+
+    path = Path(path)
+    check(path.is_file(), "checkpoint", f"no such file: {path}")
+    run = run_folder_of(path)
+    torchscript = is_torchscript(path)
+    if run is None:
+        check(torchscript, "checkpoint", f"{path} is not TorchScript and has no run folder (config.json) beside it")
+        check(task is not None, "task", f"is needed for {path} (a TorchScript policy outside a run folder)")
+        check(task in TASKS, "task", f"must be one of {', '.join(TASKS)}, got {task!r}")
+        return PolicySpec(name or f"{path.parent.name}/{path.stem}", TASKS[task](), checkpoint=path)
+    train_cfg, _ = load_run_config(run)
+    check(
+        task is None or task in (train_cfg.task, train_cfg.env_task),
+        "task",
+        f"{task} contradicts the run of {path} (task {train_cfg.env_task})",
+    )
+    default = f"{train_cfg.algo}/{run.name}" + ("" if torchscript else f"/{path.stem}")
+    return PolicySpec(name or default, TASKS[train_cfg.env_task](), checkpoint=path, method=train_cfg.algo)
+
+
+def load_policy(path: Path, env) -> Callable:
+    """obs -> actions of a checkpoint on ``env``'s device: TorchScript, or the deterministic actor of an
+    rsl-rl checkpoint rebuilt from its run's config on ``env`` (only the actor's weights are read)."""
+    import torch
+
+    from newton_stairs.runner import load_run_config, make_runner
+
+    path = Path(path)
+    if is_torchscript(path):
+        return as_policy(torch.jit.load(str(path), map_location=env.device).eval())
+    run = run_folder_of(path)
+    check(run is not None, "checkpoint", f"{path} has no run folder (config.json) beside it")
+    train_cfg, _ = load_run_config(run)
+    if train_cfg.algo in ("ppo-bc", "gated-ppo-bc"):
+        # the student's actor is a plain rsl-rl actor: rebuilding it needs no teacher
+        train_cfg = dataclasses.replace(train_cfg, algo="ppo", teacher_checkpoint=None)
+    runner = make_runner(train_cfg, env, None, env.device)
+    runner.load(str(path), load_cfg={"actor": True}, map_location=env.device)
+    return runner.get_inference_policy(env.device)
+
+
+# =================================================================================================
+# episodes
+# =================================================================================================
+
+
+class EpisodeRecorder:
+    """Per-world episode outcomes read from the env's buffers after every step; keeps each world's first
+    ``quotas[w]`` episodes.
+
+    After a step, a finished world's episode is in the snapshot buffers (``last_success``, ``last_climbed``)
+    and ``terminated`` / ``nonfinite``; a running world's latched ``climbed`` is current.
+    """
+
+    def __init__(self, env, quotas: np.ndarray):
+        import torch
+        import warp as wp
+
+        n = env.num_envs
+        self.quotas = np.asarray(quotas, dtype=np.int64)
+        if self.quotas.shape != (n,):
+            raise ValueError(f"quotas must have shape ({n},), got {self.quotas.shape}")
+        self.dt = env.dt
+        self.counts = np.zeros(n, dtype=np.int64)
+        self._climbed = wp.to_torch(env.climbed)
+        self._last_climbed = wp.to_torch(env.last_climbed)
+        self._last_success = wp.to_torch(env.last_success)
+        self._terminated = wp.to_torch(env.terminated)
+        self._nonfinite = wp.to_torch(env.nonfinite)
+        self._steps = torch.zeros(n, dtype=torch.int64, device=env.device)
+        self._climb_step = torch.zeros(n, dtype=torch.int64, device=env.device)  # 0: not climbed yet
+        self._rows: list[np.ndarray] = []
+
+    @property
+    def finished(self) -> bool:
+        return bool((self.counts >= self.quotas).all())
+
+    def record(self, dones) -> None:
+        """Call once after each ``env.step`` with the dones it returned."""
+        import torch
+
+        done = dones != 0
+        self._steps += 1
+        climbed_now = torch.where(done, self._last_climbed > 0, self._climbed != 0)
+        self._climb_step = torch.where((self._climb_step == 0) & climbed_now, self._steps, self._climb_step)
+        if not bool(done.any()):
+            return
+        worlds = done.nonzero()[:, 0]
+        columns = (
+            worlds,
+            self._last_success[worlds] > 0,
+            self._last_climbed[worlds] > 0,
+            self._terminated[worlds] > 0,
+            self._nonfinite[worlds] != 0,
+            self._climb_step[worlds],
+            self._steps[worlds],
+        )
+        rows = torch.stack([c.to(torch.int64) for c in columns], 1).cpu().numpy()
+        keep = self.counts[rows[:, 0]] < self.quotas[rows[:, 0]]  # a world appears once per step
+        self.counts[rows[:, 0]] += 1
+        self._rows.append(rows[keep])
+        self._steps[worlds] = 0
+        self._climb_step[worlds] = 0
+
+    def table(self) -> dict[str, np.ndarray]:
+        """Per recorded episode: world, success, climbed, fell, nonfinite, time_to_climb [s] (NaN if it never
+        climbed), length [s]."""
+        rows = np.concatenate(self._rows) if self._rows else np.zeros((0, 7), dtype=np.int64)
+        world, last_success, climbed, terminated, nonfinite, climb_step, steps = rows.T
+        return {
+            "world": world,
+            "success": (last_success == 1) & (terminated == 0),
+            "climbed": climbed == 1,
+            "fell": (terminated == 1) & (nonfinite == 0),
+            "nonfinite": nonfinite == 1,
+            "time_to_climb": np.where(climb_step > 0, climb_step * self.dt, np.nan),
+            "length": steps * self.dt,
+        }
+
+
+def reset_all_worlds(env, levels: np.ndarray, seed: int) -> None:
+    """Every world on its level, the env's random stream back at ``seed``, a clean reset of every world."""
+    env.reset(levels, seed)
+
+
+def run_episodes(env, policy: Callable, levels: np.ndarray, quotas: np.ndarray, seed: int) -> dict[str, np.ndarray]:
+    """Runs ``policy`` from a clean reset until every world finished its quota; the recorded episodes."""
+    import torch
+
+    reset_all_worlds(env, levels, seed)
+    limit = int(quotas.max()) * env.max_episode_length  # every episode ends by its time-out at the latest
+    with torch.inference_mode():
+        recorder = EpisodeRecorder(env, quotas)
+        obs = env.get_observations()
+        for _ in range(limit):
+            obs, _, dones, _ = env.step(policy(obs))
+            recorder.record(dones)
+            if recorder.finished:
+                break
+    if not recorder.finished:
+        raise RuntimeError(f"episodes did not end within {limit} steps (an episode outlived its time-out)")
+    table = recorder.table()
+    table["level"] = np.asarray(levels)[table["world"]]
+    return table
+
+
+# =================================================================================================
+# results
+# =================================================================================================
+
+
+@dataclass(frozen=True)
+class HeightResult:
+    riser_height: float
+    """[m]"""
+    trials: int
+    successes: int
+    success_rate: float
+    interval: tuple[float, float]
+    """Wilson 95 % interval of the success rate."""
+    climbed: int
+    falls: int
+    """Episodes terminated before their time-out (NaN resets excluded)."""
+    nonfinite: int
+    """Episodes ended by a NaN/inf state (failures, counted apart)."""
+    time_to_climb: float | None
+    """Mean over the climbing episodes [s]; None when none climbed."""
+
+    @classmethod
+    def from_episodes(cls, riser_height: float, episodes: dict[str, np.ndarray]) -> HeightResult:
+        trials, successes = int(episodes["success"].size), int(episodes["success"].sum())
+        climb = episodes["time_to_climb"][episodes["climbed"]]
+        return cls(
+            riser_height=float(riser_height),
+            trials=trials,
+            successes=successes,
+            success_rate=successes / trials if trials else 0.0,
+            interval=wilson_interval(successes, trials),
+            climbed=int(episodes["climbed"].sum()),
+            falls=int(episodes["fell"].sum()),
+            nonfinite=int(episodes["nonfinite"].sum()),
+            time_to_climb=float(climb.mean()) if climb.size else None,
+        )
+
+
+@dataclass(frozen=True)
+class EvalResult:
+    name: str
+    method: str
+    task: str
+    heights: tuple[HeightResult, ...]
+    checkpoint: str | None = None
+    settings: dict = field(default_factory=dict)
+    """The resolved evaluation setting (env size, episode length, commands, terrain, seed, device)."""
+    episodes: dict = field(default_factory=dict, repr=False, compare=False)
+    """Per-episode arrays (``EpisodeRecorder.table`` + level); not written to eval.json."""
+
+    def to_json(self) -> dict:
+        out = {k: getattr(self, k) for k in ("name", "method", "task", "checkpoint", "settings")}
+        out["heights"] = [dataclasses.asdict(h) | {"interval": list(h.interval)} for h in self.heights]
+        return out
+
+
+def evaluate_policies(
+    specs: Sequence[PolicySpec], cfg: EvalCfg, device: str = "cpu", progress: Callable[[str], None] | None = None
+) -> list[EvalResult]:
+    """Evaluates every policy at every height of ``cfg``; one env per distinct task, shared by its policies."""
+    from newton_stairs.env import StairsEnv
+
+    levels, quotas = world_quotas(cfg.num_envs, len(cfg.riser_heights), cfg.episodes)
+    envs: dict[EnvCfg, StairsEnv] = {}
+    results = []
+    for spec in specs:
+        env_cfg = eval_env_cfg(spec.task_cfg, cfg)
+        if env_cfg not in envs:
+            envs[env_cfg] = StairsEnv(env_cfg, device)
+        env = envs[env_cfg]
+        if progress is not None:
+            progress(
+                f"evaluating {spec.name} on {env_cfg.task}: {cfg.episodes} episodes per height, {env.num_envs} worlds"
+            )
+        policy = as_policy(spec.policy) if spec.policy is not None else load_policy(spec.checkpoint, env)
+        episodes = run_episodes(env, policy, levels, quotas, cfg.seed)
+        heights = tuple(
+            HeightResult.from_episodes(h, {k: v[episodes["level"] == i] for k, v in episodes.items()})
+            for i, h in enumerate(cfg.riser_heights)
+        )
+        settings = {
+            "device": env.device,
+            "num_envs": env.num_envs,
+            "episodes_per_height": cfg.episodes,
+            "episode_length_s": env_cfg.episode_length_s,
+            "control_dt": env.dt,
+            "lin_vel_x_range": list(env_cfg.commands.lin_vel_x_range),
+            "num_steps": env_cfg.terrain.num_steps,
+            "tread_depth": cfg.tread_depth,
+            "seed": cfg.seed,
+        }
+        results.append(
+            EvalResult(
+                name=spec.name,
+                method=spec.method or spec.name,
+                task=env_cfg.task,
+                heights=heights,
+                checkpoint=None if spec.checkpoint is None else str(spec.checkpoint),
+                settings=settings,
+                episodes=episodes,
+            )
+        )
+    return results
+
+
+def evaluate(
+    policy: Callable,
+    task_cfg: EnvCfg,
+    riser_heights: Sequence[float] = (0.05, 0.10, 0.15),
+    episodes_per_height: int = 1000,
+    device: str = "cpu",
+    seed: int = 0,
+    *,
+    name: str = "policy",
+    **options,
+) -> EvalResult:
+    """One policy (obs TensorDict -> actions, or a TorchScript module) at each riser height;
+    ``options`` are the other :class:`EvalCfg` fields."""
+    cfg = EvalCfg(riser_heights=tuple(riser_heights), episodes=episodes_per_height, seed=seed, **options)
+    return evaluate_policies([PolicySpec(name, task_cfg, policy=policy)], cfg, device)[0]
+
+
+# =================================================================================================
+# maximum single-step height (prior-knowledge seed, Fig. 3)
+# =================================================================================================
+
+
+@dataclass(frozen=True)
+class StepHeightSearch:
+    height: float | None
+    """Largest probed height with success >= threshold [m]; None when even ``low`` fails."""
+    probes: tuple[tuple[float, float], ...]
+    """(height [m], success rate) in probing order."""
+
+
+def max_step_height(
+    success_at: Callable[[float], float],
+    low: float = 0.05,
+    high: float = 0.50,
+    tolerance: float = 0.01,
+    threshold: float = 0.5,
+) -> StepHeightSearch:
+    """Bisection for the largest single-step height whose success rate is >= ``threshold``.
+
+    Assumes success falls with height. Probes ``low`` and ``high`` first (``high`` passing returns it:
+    the search range is the limit), then halves [pass, fail] until it is at most ``tolerance`` wide and
+    returns its passing end, so a sharp threshold t is found within ``tolerance`` below it. A noisy
+    success estimate can misplace heights whose true rate is within the noise of ``threshold``.
+    """
+    if not 0 < low < high:
+        raise ValueError(f"need 0 < low < high, got low={low}, high={high}")
+    if tolerance <= 0:
+        raise ValueError(f"tolerance must be > 0, got {tolerance}")
+    if not 0 < threshold <= 1:
+        raise ValueError(f"threshold must be in (0, 1], got {threshold}")
+    probes: list[tuple[float, float]] = []
+
+    def passes(height: float) -> bool:
+        rate = float(success_at(height))
+        probes.append((height, rate))
+        return rate >= threshold
+
+    if not passes(low):
+        return StepHeightSearch(None, tuple(probes))
+    if passes(high):
+        return StepHeightSearch(high, tuple(probes))
+    good, bad = low, high
+    while bad - good > tolerance:
+        mid = round((good + bad) / 2, 6)
+        good, bad = (mid, bad) if passes(mid) else (good, mid)
+    return StepHeightSearch(good, tuple(probes))
+
+
+def single_step_success(spec: PolicySpec, cfg: EvalCfg, device: str = "cpu") -> Callable[[float], float]:
+    """success_at(height) for :func:`max_step_height`: ``cfg.episodes`` episodes on the single-step terrain."""
+
+    def success_at(height: float) -> float:
+        one = dataclasses.replace(cfg, riser_heights=(height,), num_steps=1)
+        return evaluate_policies([spec], one, device)[0].heights[0].success_rate
+
+    return success_at
+
+
+# =================================================================================================
+# report
+# =================================================================================================
+
+
+def _pct(rate: float) -> str:
+    return f"{100 * rate:.1f}"
+
+
+def _cell(h: HeightResult) -> str:
+    return f"{_pct(h.success_rate)} [{_pct(h.interval[0])}, {_pct(h.interval[1])}]"
+
+
+def _cm(height: float) -> str:
+    return f"{100 * height:g} cm"
+
+
+def method_summary(results: Sequence[EvalResult]) -> dict[str, list[tuple[float, float, int]]]:
+    """Methods with several policies (seeds): per height (mean, sample std, count) of their success rates."""
+    by_method: dict[str, list[EvalResult]] = {}
+    for r in results:
+        by_method.setdefault(r.method, []).append(r)
+    summary = {}
+    for method, group in by_method.items():
+        if len(group) < 2:
+            continue
+        rates = np.array([[h.success_rate for h in r.heights] for r in group])
+        summary[method] = [
+            (float(m), float(s), len(group)) for m, s in zip(rates.mean(0), rates.std(0, ddof=1), strict=True)
+        ]
+    return summary
+
+
+def format_markdown(results: Sequence[EvalResult]) -> str:
+    heights = [h.riser_height for h in results[0].heights]
+    s = results[0].settings
+    lines = [
+        "# Stair evaluation",
+        "",
+        f"{s.get('episodes_per_height')} episodes per height and policy, {s.get('episode_length_s')} s each, "
+        f"forward command {s.get('lin_vel_x_range')} m/s, {s.get('num_steps')} riser(s) with "
+        f"{s.get('tread_depth')} m treads, seed {s.get('seed')}, {s.get('num_envs')} worlds on {s.get('device')}. "
+        "Success: climbed past the last riser and no fall until the time-out.",
+        "",
+        "## Success rate [%] (Wilson 95 % interval)",
+        "",
+        "| policy | " + " | ".join(_cm(h) for h in heights) + " |",
+        "|---|" + "---|" * len(heights),
+    ]
+    lines += [f"| {r.name} | " + " | ".join(_cell(h) for h in r.heights) + " |" for r in results]
+    summary = method_summary(results)
+    if summary:
+        lines += ["", "## Per method: mean +- std of the seeds' success rates [%]", ""]
+        lines += [
+            "| method | seeds | " + " | ".join(_cm(h) for h in heights) + " |",
+            "|---|---|" + "---|" * len(heights),
+        ]
+        for method, cells in summary.items():
+            row = " | ".join(f"{_pct(m)} +- {_pct(sd)}" for m, sd, _ in cells)
+            lines.append(f"| {method} | {cells[0][2]} | {row} |")
+    lines += [
+        "",
+        "## Per height",
+        "",
+        "| policy | task | riser [m] | trials | successes | success [%] | 95 % interval [%] | climbed | falls "
+        "| NaN resets | time to climb [s] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in results:
+        for h in r.heights:
+            climb = "-" if h.time_to_climb is None else f"{h.time_to_climb:.2f}"
+            lines.append(
+                f"| {r.name} | {r.task} | {h.riser_height:.2f} | {h.trials} | {h.successes} | {_pct(h.success_rate)} "
+                f"| {_pct(h.interval[0])}-{_pct(h.interval[1])} | {h.climbed} | {h.falls} | {h.nonfinite} | {climb} |"
+            )
+    return "\n".join(lines) + "\n"
+
+
+def plot_success(results: Sequence[EvalResult], path: Path) -> None:
+    """Grouped bars: success [%] per riser height, one bar per policy, Wilson 95 % error bars."""
+    from matplotlib.figure import Figure  # no pyplot: no global backend state, renders with Agg
+
+    heights = [h.riser_height for h in results[0].heights]
+    x = np.arange(len(heights))
+    width = 0.8 / len(results)
+    fig = Figure(figsize=(max(5.0, 1.6 * len(heights) + 0.4 * len(results)), 3.8), layout="constrained")
+    ax = fig.add_subplot()
+    for k, r in enumerate(results):
+        rate = np.array([h.success_rate for h in r.heights]) * 100
+        low = np.array([h.interval[0] for h in r.heights]) * 100
+        high = np.array([h.interval[1] for h in r.heights]) * 100
+        offset = (k - (len(results) - 1) / 2) * width
+        ax.bar(x + offset, rate, width, label=r.name, yerr=[rate - low, high - rate], capsize=3)
+    ax.set_xticks(x, [_cm(h) for h in heights])
+    ax.set_xlabel("riser height")
+    ax.set_ylabel("success [%]")
+    ax.set_ylim(0, 105)
+    ax.set_title("Stair success (Wilson 95 % interval)")
+    fig.legend(loc="outside right upper", fontsize="small")
+    fig.savefig(path, dpi=120)
+
+
+def write_report(results: Sequence[EvalResult], out_dir: Path) -> list[Path]:
+    """Writes eval.json, eval.md and eval.png (matplotlib) into ``out_dir``; returns the files."""
+    if not results:
+        raise ValueError("no results to report")
+    if len({tuple(h.riser_height for h in r.heights) for r in results}) != 1:
+        raise ValueError("all results must share the same riser heights")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files = [out_dir / "eval.json", out_dir / "eval.md", out_dir / "eval.png"]
+    report = {"results": [r.to_json() for r in results]}
+    summary = method_summary(results)
+    if summary:
+        report["methods"] = {
+            method: [{"mean": m, "std": sd, "policies": n} for m, sd, n in cells] for method, cells in summary.items()
+        }
+    files[0].write_text(json.dumps(report, indent=2) + "\n")
+    files[1].write_text(format_markdown(results))
+    plot_success(results, files[2])
+    return files

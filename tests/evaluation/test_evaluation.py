@@ -1,0 +1,291 @@
+"""Evaluation: Wilson intervals, the success rule (scripted and on the env's latched flags), the step-height
+bisection, and one small end-to-end ``newton-stairs eval`` on CPU."""
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from newton_stairs.cli import main
+from newton_stairs.config import REPO_ROOT, ConfigError, TerrainCfg, wheeled_stairs
+from newton_stairs.evaluation import (
+    EpisodeRecorder,
+    EvalCfg,
+    classify_episode,
+    max_step_height,
+    reset_all_worlds,
+    wilson_interval,
+    world_quotas,
+)
+
+# --------------------------------------------------------------------------------------------------
+# Wilson interval
+# --------------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "successes, trials, expected",
+    [
+        (8, 10, (0.4902, 0.9433)),
+        (0, 10, (0.0, 0.2775)),
+        (10, 10, (0.7225, 1.0)),
+        (50, 100, (0.4038, 0.5962)),
+        (1, 1, (0.2065, 1.0)),
+    ],
+)
+def test_wilson_interval_matches_hand_values(successes, trials, expected):
+    """z = 1.959964 (95 %), z^2 = 3.841459; bounds = (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n).
+
+    8/10: centre (0.8 + 0.192073) / 1.384146 = 0.716740, half 1.416009 * sqrt(0.016 + 0.009604) = 0.226577
+    -> (0.4902, 0.9433). 0/10: upper z^2 / (n + z^2) = 3.841459 / 13.841459 = 0.2775. 10/10: lower
+    n / (n + z^2) = 0.7225. 50/100: half 1.887456 * sqrt(0.0025 + 0.000096) = 0.096169 -> (0.4038, 0.5962).
+    1/1: lower 1 / 4.841459 = 0.2065.
+    """
+    low, high = wilson_interval(successes, trials)
+    assert low == pytest.approx(expected[0], abs=5e-5) and high == pytest.approx(expected[1], abs=5e-5)
+
+
+def test_wilson_interval_edges_and_bad_input():
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    assert wilson_interval(0, 7)[0] == 0.0 and wilson_interval(7, 7)[1] == 1.0
+    narrow, wide = wilson_interval(50, 100, 0.90), wilson_interval(50, 100, 0.99)
+    assert wide[0] < narrow[0] < 0.5 < narrow[1] < wide[1]
+    for args, match in [
+        ((11, 10), "successes <= trials"),
+        ((-1, 10), "successes <= trials"),
+        ((0, -1), "successes <= trials"),
+        ((2.5, 10), "successes must be an integer"),
+        ((True, 10), "successes must be an integer"),
+        ((1, 10, 1.0), "confidence"),
+    ]:
+        with pytest.raises(ValueError, match=match):
+            wilson_interval(*args)
+
+
+# --------------------------------------------------------------------------------------------------
+# the success rule on scripted trajectories
+# --------------------------------------------------------------------------------------------------
+
+RISER_X = 3.5  # last riser [m]
+STEPS = 50
+
+
+def ramp(x0, x1, steps=STEPS):
+    return np.linspace(x0, x1, steps)
+
+
+def test_climbs_and_stays_up_is_a_success():
+    x = ramp(0.0, RISER_X + 1.0)
+    outcome = classify_episode(x, np.ones(STEPS, bool), RISER_X)
+    first = int(np.argmax(x >= RISER_X))
+    assert outcome.success and outcome.climbed and not outcome.fell
+    assert outcome.climb_step == first + 1 and outcome.length == STEPS
+
+
+def test_climbs_then_falls_is_a_failure():
+    x = ramp(0.0, RISER_X + 1.0)
+    upright = np.ones(STEPS, bool)
+    upright[45:] = False  # tips over on the landing
+    outcome = classify_episode(x, upright, RISER_X)
+    assert outcome.climbed and outcome.fell and not outcome.success
+    assert outcome.length == 46  # the fall ends the episode
+    # a base/thigh contact after climbing (pose still upright) is a fall too
+    contact = classify_episode(x, np.ones(STEPS, bool), RISER_X, terminated_at=48)
+    assert contact.climbed and contact.fell and not contact.success
+
+
+def test_never_reaching_the_top_is_a_failure():
+    outcome = classify_episode(ramp(0.0, RISER_X - 0.01), np.ones(STEPS, bool), RISER_X)
+    assert not (outcome.success or outcome.climbed or outcome.fell) and outcome.climb_step is None
+    # falling before the top: failure; past the riser while fallen never counts as climbed
+    upright = np.ones(STEPS, bool)
+    upright[10:] = False
+    fallen = classify_episode(ramp(0.0, RISER_X + 1.0), upright, RISER_X)
+    assert fallen.fell and not fallen.climbed and not fallen.success
+    # a NaN position never counts as past the riser; the margin moves the line
+    assert not classify_episode([np.nan] * 3, [True] * 3, RISER_X).climbed
+    assert not classify_episode([RISER_X + 0.05] * 3, [True] * 3, RISER_X, climb_margin=0.1).climbed
+
+
+# --------------------------------------------------------------------------------------------------
+# configuration and episode accounting
+# --------------------------------------------------------------------------------------------------
+
+
+def test_world_quotas_split_each_heights_episodes_evenly():
+    levels, quotas = world_quotas(num_envs=7, heights=3, episodes=10)
+    assert levels.tolist() == [0, 1, 2, 0, 1, 2, 0]
+    for h in range(3):
+        q = quotas[levels == h]
+        assert q.sum() == 10 and q.max() - q.min() <= 1
+    cfg = EvalCfg(riser_heights=(0.05, 0.10), episodes=1000, max_envs=4096)
+    assert cfg.num_envs == 2000  # one episode per world
+    levels, quotas = world_quotas(cfg.num_envs, 2, 1000)
+    assert (quotas == 1).all()
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"riser_heights": (0.01,)}, "riser_heights"),
+        ({"riser_heights": ()}, "riser_heights"),
+        ({"riser_heights": (0.1, 0.1)}, "riser_heights"),
+        ({"episodes": 0}, "episodes"),
+        ({"tread_depth": 0.6}, "tread_depth"),
+        ({"lin_vel_x_range": (0.0, 1.0)}, "lin_vel_x_range"),
+        ({"max_envs": 2}, "max_envs"),
+    ],
+)
+def test_bad_eval_settings_name_their_flag(kwargs, field):
+    with pytest.raises(ConfigError) as err:
+        EvalCfg(**kwargs)
+    assert err.value.field == field
+
+
+# --------------------------------------------------------------------------------------------------
+# bisection for the maximum single-step height
+# --------------------------------------------------------------------------------------------------
+
+
+def test_bisection_finds_a_sharp_threshold_within_tolerance():
+    search = max_step_height(lambda h: 1.0 if h < 0.23 else 0.0, tolerance=0.01)
+    assert 0.23 - 0.01 <= search.height < 0.23
+    assert search.probes[:2] == ((0.05, 1.0), (0.50, 0.0))
+    assert len(search.probes) == 2 + math.ceil(math.log2(0.45 / 0.01))
+
+
+def test_bisection_on_a_noisy_monotone_curve():
+    """Logistic success around 0.30 m (slope 12.5 /m at the middle), each probe a binomial estimate of 1000
+    episodes (std 0.016 at p = 0.5, i.e. about 1.3 mm of height): within tolerance + 1 cm of 0.30 m."""
+    rng = np.random.default_rng(0)
+
+    def success_at(h):
+        return rng.binomial(1000, 1.0 / (1.0 + math.exp((h - 0.30) / 0.02))) / 1000
+
+    search = max_step_height(success_at, tolerance=0.01)
+    assert abs(search.height - 0.30) <= 0.02
+    assert max_step_height(lambda h: 0.0).height is None  # even the lowest step fails
+    assert max_step_height(lambda h: 1.0).height == 0.50  # the search range is the limit
+    with pytest.raises(ValueError, match="low < high"):
+        max_step_height(lambda h: 1.0, low=0.3, high=0.2)
+
+
+# --------------------------------------------------------------------------------------------------
+# the env's latched flags (CPU env, teleported bases)
+# --------------------------------------------------------------------------------------------------
+
+
+def _teleport(env, world, x, tilt=0.0):
+    import warp as wp
+
+    q = wp.to_torch(env.scene.state_0.joint_q).view(env.num_envs, -1)
+    qd = wp.to_torch(env.scene.state_0.joint_qd).view(env.num_envs, -1)
+    height = env.terrain.height_at(int(env.level.numpy()[world]), x)
+    q[world, 0] = x
+    q[world, 2] = height + env.robot.standing_base_height + 0.01 + (0.3 if tilt else 0.0)
+    q[world, 3:7] = torch.tensor([math.sin(tilt / 2), 0.0, 0.0, math.cos(tilt / 2)])  # roll, xyzw
+    qd[world, :] = 0.0
+
+
+@pytest.mark.slow
+def test_env_latched_flags_classify_the_three_scenarios():
+    from newton_stairs.env import StairsEnv
+
+    cfg = dataclasses.replace(
+        wheeled_stairs(),
+        num_envs=4,
+        episode_length_s=0.5,
+        terrain=TerrainCfg(riser_heights=(0.10,), curriculum=False),
+    )
+    env = StairsEnv(cfg, "cpu")
+    reset_all_worlds(env, np.zeros(4), seed=0)
+    landing = float(env.last_riser_x.numpy()[0]) + 0.6
+    _teleport(env, 0, landing)  # climbs (on the landing) and stays up: success
+    _teleport(env, 1, landing)  # climbs, then tips over: failure
+    _teleport(env, 3, 0.0, tilt=1.5)  # falls before the stairs: failure; world 2 never reaches them: failure
+    recorder = EpisodeRecorder(env, np.ones(4, dtype=np.int64))
+    for step in range(env.max_episode_length):
+        if step == 10:
+            _teleport(env, 1, landing, tilt=1.5)
+        _, _, dones, _ = env.step(torch.zeros(4, env.num_actions))
+        recorder.record(dones)
+    assert recorder.finished
+    t = recorder.table()
+    order = np.argsort(t["world"])
+    table = {k: v[order] for k, v in t.items()}
+    assert table["success"].tolist() == [True, False, False, False]
+    assert table["climbed"].tolist() == [True, True, False, False]
+    assert table["fell"].tolist() == [False, True, False, True]
+    assert table["time_to_climb"][0] == pytest.approx(env.dt) and np.isnan(table["time_to_climb"][2:]).all()
+    assert table["length"][[0, 2]] == pytest.approx([cfg.episode_length_s] * 2)
+    assert table["length"][1] == pytest.approx(11 * env.dt) and table["length"][3] == pytest.approx(env.dt)
+
+
+# --------------------------------------------------------------------------------------------------
+# newton-stairs eval, end to end on CPU
+# --------------------------------------------------------------------------------------------------
+
+
+class ZeroPolicy(torch.nn.Module):
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.zeros(x.shape[0], 8)
+
+
+@pytest.mark.slow
+def test_eval_cli_writes_the_report_for_run_checkpoints_and_torchscript(tmp_path, capsys):
+    from newton_stairs.config import AlgoCfg
+    from newton_stairs.runner import TrainCfg, export_policy, train
+
+    run = tmp_path / "run"
+    algo = AlgoCfg(hidden_dims=(16,), num_steps_per_env=4, num_mini_batches=1, num_learning_epochs=1)
+    train(TrainCfg(num_envs=2, max_iterations=1, device="cpu", run_dir=run, algo_cfg=algo), progress=lambda _: None)
+    exported, _ = export_policy(run)
+    zero = tmp_path / "zero.pt"
+    torch.jit.script(ZeroPolicy()).save(str(zero))
+    out = tmp_path / "eval"
+    argv = ["eval", "--checkpoint", str(run / "model_0.pt"), "--checkpoint", str(exported), "--checkpoint", str(zero)]
+    argv += ["--task", "wheeled-stairs", "--riser-heights", "0.05", "0.10", "--episodes", "3", "--max-envs", "2"]
+    argv += ["--episode-length-s", "0.3", "--device", "cpu", "--out", str(out)]
+    assert main(argv) == 0
+    assert "| policy | 5 cm | 10 cm |" in capsys.readouterr().out
+
+    report = json.loads((out / "eval.json").read_text())
+    names = [r["name"] for r in report["results"]]
+    assert names == ["ppo/run/model_0", "ppo/run", f"{tmp_path.name}/zero"]
+    for result in report["results"]:
+        assert result["task"] == "wheeled-stairs" and result["settings"]["num_envs"] == 2
+        assert [h["riser_height"] for h in result["heights"]] == [0.05, 0.10]
+        for h in result["heights"]:
+            assert h["trials"] == 3  # one world per height, three episodes each
+            assert 0 <= h["successes"] <= h["trials"] and h["falls"] <= h["trials"]
+            assert h["interval"] == list(wilson_interval(h["successes"], h["trials"]))
+    # the checkpoint and its TorchScript export act alike, and every policy met the same seeded resets
+    assert report["results"][0]["heights"] == report["results"][1]["heights"]
+    assert report["methods"]["ppo"][0]["policies"] == 2
+
+    markdown = (out / "eval.md").read_text()
+    assert "| policy | 5 cm | 10 cm |" in markdown and markdown.count("| ppo/run/model_0 |") == 3
+    assert (out / "eval.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+README = str(REPO_ROOT / "README.md")  # a file that is no policy
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["eval"], "error: --checkpoint is required"),
+        (["eval", "--checkpoint", "/nonexistent.pt"], "error: --checkpoint no such file"),
+        (["eval", "--checkpoint", README, "--episodes", "0"], "error: --episodes must be > 0, got 0"),
+        (["eval", "--checkpoint", README, "--riser-heights", "0.6"], "error: --riser-heights each must be in"),
+        (["eval", "--checkpoint", README, "--policy-name", "a", "--policy-name", "b"], "error: --policy-name"),
+        (["eval", "--checkpoint", README], f"error: --checkpoint {README} is not TorchScript"),
+    ],
+)
+def test_eval_bad_input_exits_2_with_one_line(argv, message, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(message), err
