@@ -19,6 +19,8 @@ from newton_stairs.config import RobotCfg, SimCfg, check
 
 UPRIGHT_TILT = 0.6
 """A base pitch above this [rad] (~34 deg) counts as fallen."""
+WHEEL_REACH = 0.2
+"""Base x + this [m] at or past the first riser means the wheels can touch it (wheel radius 0.09 m + margin)."""
 
 
 @dataclass(frozen=True)
@@ -70,7 +72,10 @@ def run_rollout(
         forces = scene.contact_forces.numpy()
         f_xy = np.linalg.norm(forces[..., :2], axis=-1)
         for w in range(num_worlds):
-            if impact[w] is None and f_xy[w].max() > 0.5 * weight:
+            # a riser impact: a large horizontal wheel force once the wheels have reached the first riser (a
+            # cylinder rim touching the flat ground can also push sideways at 45 deg, e.g. when landing at spawn)
+            near_riser = q[w, 0] + WHEEL_REACH >= approach
+            if impact[w] is None and near_riser and f_xy[w].max() > 0.5 * weight:
                 impact[w] = tuple(float(v) for v in forces[w, int(np.argmax(f_xy[w]))])
                 impact_t[w] = (k + 1) * scene.sim.control_dt
     rollout = time.perf_counter() - t1
@@ -86,7 +91,8 @@ def run_rollout(
 def format_results(results: list[DemoResult], timing: dict[str, float], speed: float) -> str:
     lines = [
         f"wheeled biped, scripted balance controller at {speed:.2f} m/s (legs held; no policy yet)",
-        "| world | riser [m] | distance [m] | max tilt [rad] | upright | riser impact force [N] (x, y, z) | at [s] |",
+        "| world | riser [m] | distance [m] | max tilt [rad] | stayed upright | riser impact force [N] (x, y, z) "
+        "| at [s] |",
         "|---|---|---|---|---|---|---|",
     ]
     for w, r in enumerate(results):

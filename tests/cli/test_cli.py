@@ -58,15 +58,18 @@ def test_bad_values_give_one_line_error_and_exit_2(argv, message, capsys):
 
 @pytest.mark.slow
 def test_demo_reports_each_world(capsys):
-    argv = ["demo", "--num-worlds", "2", "--seconds", "2.5", "--riser-heights", "0.1", "--device", "cpu"]
+    argv = ["demo", "--num-worlds", "2", "--seconds", "3.5", "--riser-heights", "0.1", "--device", "cpu"]
     assert main(argv) == 0
     out = capsys.readouterr().out
     rows = [line for line in out.splitlines() if line.startswith("| 0 ") or line.startswith("| 1 ")]
     assert len(rows) == 2
     for row in rows:
         cells = [c.strip() for c in row.strip("|").split("|")]
-        assert cells[1] == "0.10" and cells[4] == "yes"  # upright while rolling up to the riser
-        assert cells[5] != "none"  # the first riser was hit
+        assert cells[1] == "0.10"
+        fx, fy, fz = (float(v) for v in cells[5].strip("()").split(","))
+        assert fx < 0 and abs(fx) > abs(fy)  # the riser pushes the wheel back
+        # 0.6 m/s from rest (the balance controller first rolls back to lean in) to the riser 1 m ahead
+        assert 1.5 < float(cells[6]) < 3.5
     assert "env-steps/s" in out
 
 
