@@ -24,8 +24,9 @@ One module per concern, each kernel beside the launcher the env calls:
 Conventions shared by every module: Z up, gravity (0, 0, -9.81) m/s^2, SI units; base pose
 ``wp.transform`` and base velocity ``wp.spatial_vector`` (linear first, both world frame, Newton 1.8);
 per-world joint quantities ``wp.array2d[float]`` of shape (world_count, joint_count) that may be
-strided views; every launcher takes ``mask`` (world_count,) int32 where zero leaves that world's
-outputs untouched. Launchers only read array metadata before ``wp.launch``: no host synchronisation.
+strided views; a world mask is an int32 array (world_count,) where zero leaves that world's outputs
+untouched (the per-step launchers take it as ``mask``; the reset-time ones take the env's ``reset_mask``).
+Launchers only read array metadata before ``wp.launch``: no host synchronisation.
 
 Importing this package imports nothing; the submodules import warp and numpy only and never call
 ``wp.init`` or launch at import time.
