@@ -4,6 +4,8 @@
     newton-stairs train --task wheeled-stairs --algo teacher --preset cpu-smoke
     newton-stairs export runs/wheeled-stairs-teacher/teacher/seed0
     newton-stairs eval --checkpoint runs/wheeled-stairs/ppo/seed0/model_1499.pt --checkpoint runs/.../model_1499.pt
+    newton-stairs reproduce contact-guided --iterations 1500 --seeds 0 1 2   # resumable: re-run to continue
+    newton-stairs sweep perception --px 0 0.25 0.5 0.75 1.0 1.25          # max single step vs P_x
     newton-stairs assets check FILE...         # every problem of each USD file at once (exit 2) or a summary
     newton-stairs assets author all            # re-author every committed USD file under usd_assets/
     newton-stairs assets author wheeled-biped --out my.usda --robot.thigh-length 0.25
@@ -285,6 +287,147 @@ def author_all(root: Path = USD_ASSETS) -> int:
         author_stairs(params, root / rel)
         print(f"wrote {root / rel}")
     return 0
+
+
+reproduce_app = SubcommandApp()
+sweep_app = SubcommandApp()
+app.command(reproduce_app, name="reproduce", help="Resumable pipelines that reproduce a seed's experiment.")
+app.command(sweep_app, name="sweep", help="Resumable parameter sweeps.")
+
+
+def _sizes(iterations: int | None, num_envs: int | None, device: str) -> tuple[int, int]:
+    """--iterations / --num-envs, defaulting to the gpu preset on a GPU and the cpu-smoke preset on the CPU."""
+    from newton_stairs.runner import resolve_device
+
+    preset = PRESETS["gpu" if resolve_device(device).startswith("cuda") else "cpu-smoke"]
+    return (
+        iterations if iterations is not None else preset["max_iterations"],
+        num_envs if num_envs is not None else preset["num_envs"],
+    )
+
+
+@reproduce_app.command(name="contact-guided")
+def reproduce_contact_guided_cmd(
+    iterations: int | None = None,
+    minutes: float | None = None,
+    seeds: tuple[int, ...] = (0, 1, 2),
+    num_envs: int | None = None,
+    device: str = "auto",
+    root: Path = REPO_ROOT / "runs" / "reproduce" / "contact-guided",
+    episodes: int | None = None,
+    riser_heights: tuple[float, ...] = DEFAULT_EVAL.riser_heights,
+    episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
+    max_envs: int = DEFAULT_EVAL.max_envs,
+    teacher_seed: int = 0,
+    save_interval: int = 100,
+    algo_cfg: AlgoCfg = DEFAULT_ALGO,
+) -> int:
+    """Teacher -> ppo, ppo-bc, gated-ppo-bc students per seed -> eval of the students into <root>/eval.
+
+    Re-running skips finished stages and resumes an unfinished run; one status line per stage. Exit 3 when
+    --minutes deferred stages (run again to continue).
+
+    Args:
+        iterations: Iterations of every training stage; default 1500 on a GPU, 2 on the CPU.
+        minutes: Wall budget of this invocation; no stage starts once it is spent (a started one finishes).
+        seeds: Student seeds.
+        num_envs: Parallel worlds of training; default 4096 on a GPU, 8 on the CPU.
+        device: "auto" (cuda:0 if present, else cpu), "cpu" or "cuda:N".
+        root: Pipeline folder: teacher/, <algo>/seed<s>/, eval/.
+        episodes: Evaluation episodes per height and policy; default 1000 on a GPU, 8 on the CPU.
+        riser_heights: Evaluated riser heights [m].
+        episode_length_s: Evaluation episode length [s]; default: the task's.
+        max_envs: Parallel worlds of the evaluation at most.
+        teacher_seed: Seed of the teacher run.
+        save_interval: Iterations between checkpoints.
+    """
+    from newton_stairs.experiments import ReproduceCfg, reproduce_contact_guided
+
+    iterations, num_envs = _sizes(iterations, num_envs, device)
+    eval_cfg = EvalCfg(
+        riser_heights=riser_heights,
+        episodes=episodes if episodes is not None else _default_episodes(device),
+        episode_length_s=episode_length_s,
+        max_envs=max_envs,
+    )
+    cfg = ReproduceCfg(
+        root=root,
+        seeds=seeds,
+        iterations=iterations,
+        minutes=minutes,
+        num_envs=num_envs,
+        device=device,
+        teacher_seed=teacher_seed,
+        save_interval=save_interval,
+        algo_cfg=algo_cfg,
+        eval=eval_cfg,
+    )
+    return reproduce_contact_guided(cfg)
+
+
+def _default_episodes(device: str) -> int:
+    from newton_stairs.runner import resolve_device
+
+    return DEFAULT_EVAL.episodes if resolve_device(device).startswith("cuda") else 8
+
+
+@sweep_app.command(name="perception")
+def sweep_perception_cmd(
+    px: tuple[float, ...] = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25),
+    iterations: int | None = None,
+    seed: int = 0,
+    episodes: int | None = None,
+    root: Path = REPO_ROOT / "runs" / "sweep" / "perception",
+    num_envs: int | None = None,
+    device: str = "auto",
+    episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
+    max_envs: int = DEFAULT_EVAL.max_envs,
+    tolerance: float = 0.01,
+    threshold: float = 0.5,
+    save_interval: int = 100,
+    algo_cfg: AlgoCfg = DEFAULT_ALGO,
+) -> int:
+    """Per height-scan length P_x: trains biped-stairs (PPO) and bisects its max single-step height.
+
+    Writes <root>/report/px<P_x>.json, sweep.json and sweep.png (max step height vs P_x). Re-running skips
+    finished training and measurements.
+
+    Args:
+        px: Height-scan lengths P_x [m], each in [0, 1.25].
+        iterations: Training iterations per P_x; default 1500 on a GPU, 2 on the CPU.
+        seed: Training seed.
+        episodes: Episodes per probed step height; default 1000 on a GPU, 8 on the CPU.
+        root: Sweep folder: px<P_x>/ run folders and report/.
+        num_envs: Parallel worlds of training; default 4096 on a GPU, 8 on the CPU.
+        device: "auto" (cuda:0 if present, else cpu), "cpu" or "cuda:N".
+        episode_length_s: Probe episode length [s]; default: the task's.
+        max_envs: Parallel worlds of a probe at most.
+        tolerance: Bisection stops when [pass, fail] is at most this wide [m].
+        threshold: Success rate a height must reach to count as climbed.
+        save_interval: Iterations between checkpoints.
+    """
+    from newton_stairs.experiments import SweepCfg, sweep_perception
+
+    iterations, num_envs = _sizes(iterations, num_envs, device)
+    eval_cfg = EvalCfg(
+        episodes=episodes if episodes is not None else _default_episodes(device),
+        episode_length_s=episode_length_s,
+        max_envs=max_envs,
+    )
+    cfg = SweepCfg(
+        root=root,
+        px=px,
+        iterations=iterations,
+        seed=seed,
+        num_envs=num_envs,
+        device=device,
+        save_interval=save_interval,
+        algo_cfg=algo_cfg,
+        eval=eval_cfg,
+        tolerance=tolerance,
+        threshold=threshold,
+    )
+    return sweep_perception(cfg)
 
 
 def main(argv: list[str] | None = None) -> int:

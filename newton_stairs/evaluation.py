@@ -288,14 +288,15 @@ def checkpoint_spec(path: Path, name: str | None = None, task: str | None = None
         check(task is not None, "task", f"is needed for {path} (a TorchScript policy outside a run folder)")
         check(task in TASKS, "task", f"must be one of {', '.join(TASKS)}, got {task!r}")
         return PolicySpec(name or f"{path.parent.name}/{path.stem}", TASKS[task](), checkpoint=path)
-    train_cfg, _ = load_run_config(run)
+    train_cfg, env_cfg = load_run_config(run)
     check(
         task is None or task in (train_cfg.task, train_cfg.env_task),
         "task",
         f"{task} contradicts the run of {path} (task {train_cfg.env_task})",
     )
     default = f"{train_cfg.algo}/{run.name}" + ("" if torchscript else f"/{path.stem}")
-    return PolicySpec(name or default, TASKS[train_cfg.env_task](), checkpoint=path, method=train_cfg.algo)
+    # the run's own env config (e.g. its height-scan length), so the policy sees the observations it trained on
+    return PolicySpec(name or default, env_cfg, checkpoint=path, method=train_cfg.algo)
 
 
 def load_policy(path: Path, env) -> Callable:

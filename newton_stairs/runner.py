@@ -161,8 +161,9 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
     )
 
 
-def train(cfg: TrainCfg, progress=print) -> Path:
-    """Trains (or resumes) a run; returns the run folder."""
+def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
+    """Trains (or resumes) a run; returns the run folder. ``env_cfg`` replaces the task preset's env config
+    (e.g. a height-scan length the preset lacks); it is saved in config.json, so export and eval rebuild it."""
     import torch
 
     from newton_stairs.algorithms.ppo_bc import TeacherCheckpointError
@@ -172,7 +173,7 @@ def train(cfg: TrainCfg, progress=print) -> Path:
     run_dir = cfg.resolved_run_dir
     run_dir.mkdir(parents=True, exist_ok=True)
     torch.manual_seed(cfg.seed)
-    env_cfg = env_cfg_for(cfg)
+    env_cfg = env_cfg_for(cfg) if env_cfg is None else env_cfg
     env = StairsEnv(env_cfg, device)
     try:
         runner = make_runner(cfg, env, run_dir, device)
@@ -204,8 +205,29 @@ def _jsonable(value):
     return value
 
 
-def load_run_config(run_dir: Path) -> tuple[TrainCfg, dict]:
-    """The TrainCfg (and the raw env section) written into a run folder's config.json."""
+def _rebuild(template, data):
+    """``template`` (a frozen dataclass) with the values saved by ``_jsonable``: nested dataclasses recursed,
+    lists back to tuples, paths back to Path."""
+
+    def value(default, saved):
+        if dataclasses.is_dataclass(default):
+            return _rebuild(default, saved)
+        if isinstance(saved, list):
+            return tuple(value(None, v) for v in saved)
+        if isinstance(default, Path) and saved is not None:
+            return Path(saved)
+        return saved
+
+    changes = {
+        f.name: value(getattr(template, f.name), data[f.name]) for f in dataclasses.fields(template) if f.name in data
+    }
+    if "usd_path" in changes and changes["usd_path"] is not None:
+        changes["usd_path"] = Path(changes["usd_path"])
+    return dataclasses.replace(template, **changes)
+
+
+def load_run_config(run_dir: Path) -> tuple[TrainCfg, EnvCfg]:
+    """The TrainCfg and the EnvCfg written into a run folder's config.json."""
     path = Path(run_dir) / "config.json"
     check(path.is_file(), "run_dir", f"{run_dir} has no config.json (not a training run folder)")
     raw = json.loads(path.read_text())
@@ -218,19 +240,19 @@ def load_run_config(run_dir: Path) -> tuple[TrainCfg, dict]:
     if train_raw["teacher_checkpoint"] is not None and not train_raw["teacher_checkpoint"].is_file():
         train_raw["teacher_checkpoint"] = None  # not needed to rebuild the student for export or evaluation
         train_raw["algo"] = "ppo"
-    return TrainCfg(**train_raw), raw["env"]
+    return TrainCfg(**train_raw), _rebuild(TASKS[raw["env"]["task"]](), raw["env"])
 
 
 def export_policy(run_dir: Path, checkpoint: Path | None = None, out: Path | None = None) -> list[Path]:
     """Writes the run's actor as TorchScript and ONNX; returns the files."""
     from newton_stairs.env import StairsEnv
 
-    cfg, _ = load_run_config(run_dir)
+    cfg, env_cfg = load_run_config(run_dir)
     checkpoint = checkpoint or latest_checkpoint(run_dir)
     check(checkpoint is not None and Path(checkpoint).is_file(), "checkpoint", f"no checkpoint found in {run_dir}")
     # a one-world CPU env gives the observation shapes the actor was built for
     cfg = dataclasses.replace(cfg, num_envs=1, device="cpu", run_dir=Path(run_dir))
-    env = StairsEnv(env_cfg_for(cfg), "cpu")
+    env = StairsEnv(dataclasses.replace(env_cfg, num_envs=1), "cpu")
     runner = make_runner(cfg, env, None, "cpu")
     runner.load(str(checkpoint), map_location="cpu")
     out = Path(out) if out is not None else Path(run_dir) / "exported"

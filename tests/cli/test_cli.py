@@ -1,7 +1,8 @@
 """The newton-stairs command line: exit codes, one-line errors, the demo's report."""
 
-import shutil
 import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -74,7 +75,8 @@ def test_demo_reports_each_world(capsys):
 
 
 def test_console_script_is_installed():
-    exe = shutil.which("newton-stairs")
-    assert exe is not None
+    # beside the interpreter: the README runs .venv/bin/python without activating the venv
+    exe = Path(sys.executable).parent / "newton-stairs"
+    assert exe.is_file(), exe
     result = subprocess.run([exe, "assets", "--help"], capture_output=True, text=True)
     assert result.returncode == 0 and "check" in result.stdout

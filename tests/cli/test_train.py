@@ -109,3 +109,16 @@ def test_mismatched_teacher_checkpoint_is_a_one_line_error_before_training(tmp_p
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"error: --teacher-checkpoint teacher checkpoint {wrong}"), err
     assert not list(run.glob("model_*.pt"))
+
+
+def test_run_config_rebuilds_the_env_config_it_was_trained_with(teacher_run):
+    import dataclasses
+
+    from newton_stairs.config import biped_stairs
+    from newton_stairs.runner import _jsonable, _rebuild, env_cfg_for, load_run_config
+
+    cfg, env_cfg = load_run_config(teacher_run)
+    assert env_cfg == env_cfg_for(cfg)
+    custom = dataclasses.replace(biped_stairs(height_scan_px=0.25), num_envs=3)  # a P_x no preset has
+    saved = json.loads(json.dumps(_jsonable(custom)))
+    assert _rebuild(biped_stairs(), saved) == custom

@@ -1,0 +1,108 @@
+"""newton-stairs reproduce / sweep on CPU: every stage runs once, a second invocation skips them all."""
+
+import contextlib
+import io
+import json
+import shutil
+
+import pytest
+
+from newton_stairs.cli import main
+
+pytestmark = pytest.mark.slow
+
+TINY = ["--num-envs", "2", "--device", "cpu", "--iterations", "1", "--episodes", "2", "--episode-length-s", "0.2"]
+TINY += ["--algo-cfg.num-steps-per-env", "8", "--algo-cfg.hidden-dims", "32", "32"]
+STAGES = ["teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0", "eval"]
+
+
+def _statuses(out: str) -> dict[str, str]:
+    return {line.split()[1].rstrip(":"): line.split()[2] for line in out.splitlines() if line.startswith("stage ")}
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    root = tmp_path_factory.mktemp("reproduce")
+    argv = ["reproduce", "contact-guided", "--root", str(root), "--seeds", "0", "--riser-heights", "0.05", "0.1"]
+    outputs = []  # a module fixture cannot use capsys: stdout is captured by hand
+    for _ in range(2):
+        buffer = io.StringIO()
+        with contextlib.redirect_stdout(buffer):
+            code = main([*argv, *TINY])
+        outputs.append((code, buffer.getvalue()))
+        if len(outputs) == 1:
+            mtimes = {p: p.stat().st_mtime_ns for p in root.rglob("model_*.pt")}
+            eval_mtime = (root / "eval" / "eval.json").stat().st_mtime_ns
+    return root, outputs, mtimes, eval_mtime
+
+
+def test_reproduce_runs_every_stage_and_writes_the_report(reproduced):
+    root, outputs, _, _ = reproduced
+    code, out = outputs[0]
+    assert code == 0
+    assert _statuses(out) == dict.fromkeys(STAGES, "ran")
+    assert {p.name for p in (root / "eval").iterdir()} >= {"eval.json", "eval.md", "eval.png"}
+    results = json.loads((root / "eval" / "eval.json").read_text())["results"]
+    assert [r["name"] for r in results] == STAGES[1:4]
+    assert all(r["task"] == "wheeled-stairs" for r in results)
+    assert (root / "gated-ppo-bc" / "seed0" / "model_0.pt").is_file()
+
+
+def test_second_invocation_skips_every_stage(reproduced):
+    root, outputs, mtimes, eval_mtime = reproduced
+    code, out = outputs[1]
+    assert code == 0
+    assert _statuses(out) == dict.fromkeys(STAGES, "skipped")
+    assert {p: p.stat().st_mtime_ns for p in root.rglob("model_*.pt")} == mtimes
+    assert (root / "eval" / "eval.json").stat().st_mtime_ns == eval_mtime
+
+
+def test_more_iterations_resume_a_finished_run(reproduced, tmp_path):
+    from newton_stairs.experiments import Budget, checkpoint_iteration, train_stage
+    from newton_stairs.runner import TrainCfg, latest_checkpoint, load_run_config
+
+    root, *_ = reproduced
+    shutil.copytree(root / "teacher", tmp_path / "teacher")
+    cfg, _ = load_run_config(tmp_path / "teacher")
+    cfg = TrainCfg(**{**cfg.__dict__, "run_dir": tmp_path / "teacher", "max_iterations": 2})
+    lines = []
+    final = train_stage("teacher", cfg, Budget(None), lines.append)
+    assert lines[-1].startswith("stage teacher: resumed")
+    assert final == latest_checkpoint(tmp_path / "teacher") and checkpoint_iteration(final) == 1
+
+
+def test_spent_budget_defers_every_stage(tmp_path, capsys):
+    argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--minutes", "1e-9", *TINY]
+    assert main(argv) == 3
+    assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "deferred")
+    assert not list(tmp_path.rglob("model_*.pt"))
+
+
+def test_sweep_perception_writes_its_report(tmp_path, capsys):
+    argv = ["sweep", "perception", "--root", str(tmp_path), "--px", "0", "0.25", "--tolerance", "0.2"]
+    assert main([*argv, *TINY]) == 0
+    report = tmp_path / "report"
+    assert {p.name for p in report.iterdir()} == {"px0.json", "px0.25.json", "sweep.json", "sweep.png"}
+    rows = json.loads((report / "sweep.json").read_text())["results"]
+    assert [r["px"] for r in rows] == [0.0, 0.25]
+    for r in rows:
+        assert r["probes"] and (r["max_step_height"] is None or 0.05 <= r["max_step_height"] <= 0.5)
+    capsys.readouterr()
+    assert main([*argv, *TINY]) == 0
+    statuses = _statuses(capsys.readouterr().out)
+    assert set(statuses.values()) == {"skipped"} and len(statuses) == 4
+
+
+@pytest.mark.parametrize(
+    ("argv", "flag"),
+    [
+        (["reproduce", "contact-guided", "--seeds", "0", "0"], "--seeds"),
+        (["reproduce", "contact-guided", "--iterations", "0"], "--iterations"),
+        (["sweep", "perception", "--px", "2.0"], "--px"),
+    ],
+)
+def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):
+    assert main([*argv, "--root", str(tmp_path), "--device", "cpu"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith(f"error: {flag} ")
+    assert not list(tmp_path.iterdir())
