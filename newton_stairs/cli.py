@@ -344,12 +344,7 @@ def reproduce_contact_guided_cmd(
     from newton_stairs.experiments import ReproduceCfg, reproduce_contact_guided
 
     iterations, num_envs = _sizes(iterations, num_envs, device)
-    eval_cfg = EvalCfg(
-        riser_heights=riser_heights,
-        episodes=episodes if episodes is not None else _default_episodes(device),
-        episode_length_s=episode_length_s,
-        max_envs=max_envs,
-    )
+    eval_cfg = _eval_cfg(device, episodes, episode_length_s, max_envs, riser_heights=riser_heights)
     cfg = ReproduceCfg(
         root=root,
         seeds=seeds,
@@ -369,6 +364,12 @@ def _default_episodes(device: str) -> int:
     from newton_stairs.runner import resolve_device
 
     return DEFAULT_EVAL.episodes if resolve_device(device).startswith("cuda") else 8
+
+
+def _eval_cfg(device: str, episodes: int | None, episode_length_s: float | None, max_envs: int, **fields) -> EvalCfg:
+    """The pipelines' EvalCfg: ``episodes`` None takes the device's default."""
+    episodes = episodes if episodes is not None else _default_episodes(device)
+    return EvalCfg(episodes=episodes, episode_length_s=episode_length_s, max_envs=max_envs, **fields)
 
 
 @sweep_app.command(name="perception")
@@ -409,11 +410,7 @@ def sweep_perception_cmd(
     from newton_stairs.experiments import SweepCfg, sweep_perception
 
     iterations, num_envs = _sizes(iterations, num_envs, device)
-    eval_cfg = EvalCfg(
-        episodes=episodes if episodes is not None else _default_episodes(device),
-        episode_length_s=episode_length_s,
-        max_envs=max_envs,
-    )
+    eval_cfg = _eval_cfg(device, episodes, episode_length_s, max_envs)
     cfg = SweepCfg(
         root=root,
         px=px,
