@@ -1,0 +1,321 @@
+"""One benchmark, one run, one table: raw Newton stepping, ``StairsEnv.step`` and rsl-rl training, per world count.
+
+    python tools/bench.py --device cuda:0 --cold --json results/bench_gpu.json                 # GPU run
+    python tools/bench.py --device cuda:0 --teacher-checkpoint runs/wheeled-stairs-teacher/teacher/seed0/model_1499.pt
+    python tools/bench.py --device cpu --worlds 4 --steps 5 --iterations 1 --tiny               # CPU smoke
+
+For each task and world count one env is built and measured, all in env-steps/s (worlds x control steps / s):
+
+- raw: ``env.scene.step()`` (physics substeps + contact sensors, no env kernels);
+- env: ``StairsEnv.step`` with random torch actions (action copy + graph replay + torch log);
+- train: ``make_runner(...).learn(k)``: whole rsl-rl PPO iterations (collection + update), once per algorithm
+  (ppo; gated-ppo-bc too when ``--teacher-checkpoint`` is given).
+
+A second, instrumented ``learn`` splits one iteration (seconds per iteration) into simulation (raw step time x
+steps, capped at the measured env-step time), env kernels (measured ``env.step`` minus simulation), policy
+inference (``alg.act``), learner (``alg.compute_returns`` + ``alg.update``) and other (storage, logging, the
+rest); each wrapped call is closed by a device sync, for this measurement only. Peak memory is torch's
+``max_memory_allocated`` and Warp's mempool high-water mark (process-wide) on CUDA, "n/a" on CPU. ``--cold``
+times two subprocesses from start to their first finished training iteration (1 iteration at the smallest
+world count): one with ``WARP_CACHE_PATH`` at a fresh empty folder (cold kernel cache), one with the normal
+cache (warm).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import io
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import tyro
+
+from newton_stairs.config import AlgoCfg
+
+TINY = {"hidden_dims": (32, 32), "num_steps_per_env": 4}
+"""--tiny: a small model and short rollouts, for the CPU smoke run."""
+
+
+@dataclass
+class Args:
+    worlds: tuple[int, ...] = (1024, 4096, 8192)
+    tasks: tuple[str, ...] = ("wheeled-stairs",)
+    steps: int = 200
+    """Timed control steps per raw / env measurement."""
+    iterations: int = 5
+    """Timed training iterations per algorithm (after --warmup-iterations untimed ones)."""
+    warmup: int = 20
+    """Untimed control steps before each raw / env measurement."""
+    warmup_iterations: int = 1
+    device: str | None = None
+    """Warp device; default Warp's preferred one."""
+    height_scan_px: float | None = None
+    """Override the policy's height-scan P_x [m] (e.g. 1.25; the wheeled task has none by default)."""
+    teacher_checkpoint: Path | None = None
+    """Adds a gated-ppo-bc training row (wheeled-stairs only)."""
+    cold: bool = False
+    """Also time cold (empty kernel cache) and warm start to the first iteration, in subprocesses."""
+    tiny: bool = False
+    """Hidden dims (32, 32) and 4 steps per env (overrides --algo-cfg)."""
+    algo_cfg: AlgoCfg = AlgoCfg()
+    json: Path | None = None
+
+
+def _commit() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return "unknown"
+
+
+def _sync(device) -> None:
+    import torch
+    import warp as wp
+
+    wp.synchronize_device(device)
+    if device.is_cuda:
+        torch.cuda.synchronize()
+
+
+def _rate(step, args: Args, n: int, device) -> float:
+    """env-steps/s of ``step(k)`` over ``args.steps`` calls after ``args.warmup`` untimed ones."""
+    for k in range(args.warmup):
+        step(k)
+    _sync(device)
+    start = time.perf_counter()
+    for k in range(args.steps):
+        step(args.warmup + k)
+    _sync(device)
+    return args.steps * n / (time.perf_counter() - start)
+
+
+def _env_cfg(task: str, n: int, args: Args):
+    from newton_stairs.config import TASKS
+
+    cfg = dataclasses.replace(TASKS[task](), num_envs=n)
+    if args.height_scan_px is not None:
+        cfg = dataclasses.replace(cfg, obs=dataclasses.replace(cfg.obs, height_scan_px=args.height_scan_px))
+    return cfg
+
+
+def _algo_cfg(args: Args) -> AlgoCfg:
+    return dataclasses.replace(args.algo_cfg, **TINY) if args.tiny else args.algo_cfg
+
+
+def _timed(fn, bucket: list, device):
+    """``fn`` whose synced wall time is added to ``bucket[0]``."""
+
+    def wrapper(*a, **kw):
+        _sync(device)
+        start = time.perf_counter()
+        out = fn(*a, **kw)
+        _sync(device)
+        bucket[0] += time.perf_counter() - start
+        return out
+
+    return wrapper
+
+
+def _train(env, task: str, algo: str, args: Args, device, raw_rate: float) -> dict:
+    """Training rate of whole iterations, then an instrumented run for the split of one iteration."""
+    import torch
+
+    from newton_stairs.runner import TrainCfg, make_runner
+
+    cfg = TrainCfg(
+        task=task,
+        algo=algo,
+        num_envs=env.num_envs,
+        device=str(device),
+        teacher_checkpoint=args.teacher_checkpoint if algo != "ppo" else None,
+        algo_cfg=_algo_cfg(args),
+    )
+    torch.manual_seed(0)
+    runner = make_runner(cfg, env, None, str(device))
+    n, steps_per_it = env.num_envs, cfg.algo_cfg.num_steps_per_env
+    with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints a block per iteration
+        runner.learn(args.warmup_iterations)
+        _sync(device)
+        start = time.perf_counter()
+        runner.learn(args.iterations)
+        _sync(device)
+        elapsed = time.perf_counter() - start
+        buckets = {k: [0.0] for k in ("env", "act", "learn")}
+        alg = runner.alg
+        env.step = _timed(env.step, buckets["env"], device)
+        alg.act = _timed(alg.act, buckets["act"], device)
+        alg.compute_returns = _timed(alg.compute_returns, buckets["learn"], device)
+        alg.update = _timed(alg.update, buckets["learn"], device)
+        _sync(device)
+        start = time.perf_counter()
+        try:
+            runner.learn(args.iterations)
+            _sync(device)
+        finally:
+            del env.step  # the timing wrapper goes; StairsEnv.step is back
+        total = (time.perf_counter() - start) / args.iterations
+    per_it = {k: v[0] / args.iterations for k, v in buckets.items()}
+    sim = min(steps_per_it * n / raw_rate, per_it["env"])
+    split = {
+        "simulation_s": sim,
+        "env_kernels_s": per_it["env"] - sim,
+        "policy_s": per_it["act"],
+        "learner_s": per_it["learn"],
+        "other_s": max(0.0, total - per_it["env"] - per_it["act"] - per_it["learn"]),
+        "iteration_s": total,
+    }
+    return {
+        "algo": algo,
+        "train_env_steps_per_s": round(args.iterations * steps_per_it * n / elapsed),
+        "split": {k: round(v, 6) for k, v in split.items()},
+    }
+
+
+def _start_time(args: Args, cold: bool) -> float:
+    """Seconds from a fresh process's start to its first finished training iteration."""
+    n = min(args.worlds)
+    env_cfg = dataclasses.asdict(_env_cfg(args.tasks[0], n, args).obs)
+    algo = dataclasses.asdict(_algo_cfg(args))
+    code = (
+        "import dataclasses, sys, json\n"
+        "from newton_stairs.config import AlgoCfg\n"
+        "from newton_stairs.runner import TrainCfg, env_cfg_for, train\n"
+        "a = json.loads(sys.argv[1])\n"
+        "algo = AlgoCfg(**{k: tuple(v) if isinstance(v, list) else v for k, v in a['algo'].items()})\n"
+        "cfg = TrainCfg(task=a['task'], num_envs=a['n'], max_iterations=1, device=a['device'],"
+        " run_dir=a['run_dir'], algo_cfg=algo)\n"
+        "env = env_cfg_for(cfg)\n"
+        "env = dataclasses.replace(env, obs=dataclasses.replace(env.obs, height_scan_px=a['px']))\n"
+        "train(cfg, progress=lambda s: None, env_cfg=env)\n"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        payload = {
+            "task": args.tasks[0],
+            "n": n,
+            "device": args.device or "auto",
+            "run_dir": str(Path(tmp) / "run"),
+            "algo": algo,
+            "px": env_cfg["height_scan_px"],
+        }
+        environ = dict(os.environ)
+        if cold:
+            environ["WARP_CACHE_PATH"] = str(Path(tmp) / "kernel_cache")
+        start = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-c", code, json.dumps(payload)], env=environ, check=True, stdout=subprocess.DEVNULL
+        )
+        return round(time.perf_counter() - start, 1)
+
+
+def _mem(device) -> tuple[float | None, float | None]:
+    """Peak torch / Warp-mempool GPU memory [GiB] (None on the CPU)."""
+    if not device.is_cuda:
+        return None, None
+    import torch
+    import warp as wp
+
+    gib = 1024**3
+    torch_peak = torch.cuda.max_memory_allocated(device.ordinal) / gib
+    warp_peak = wp.get_mempool_used_mem_high(device) / gib if wp.is_mempool_enabled(device) else None
+    return round(torch_peak, 2), None if warp_peak is None else round(warp_peak, 2)
+
+
+def _fmt(value, spec: str = ",") -> str:
+    return "n/a" if value is None else format(value, spec)
+
+
+def main(args: Args) -> dict:
+    import torch
+    import warp as wp
+
+    from newton_stairs.env import StairsEnv
+
+    wp.config.log_level = wp.LOG_WARNING
+    device = wp.get_device(args.device)
+    rows = []
+    for task in args.tasks:
+        algos = ["ppo"] + (["gated-ppo-bc"] if args.teacher_checkpoint is not None and task == "wheeled-stairs" else [])
+        for n in args.worlds:
+            if device.is_cuda:
+                torch.cuda.reset_peak_memory_stats(device.ordinal)
+            t0 = time.perf_counter()
+            env = StairsEnv(_env_cfg(task, n, args), str(device))
+            build = time.perf_counter() - t0
+            gen = torch.Generator(device=env.device).manual_seed(0)
+            actions = torch.randn(args.steps + args.warmup, n, env.num_actions, device=env.device, generator=gen)
+            raw = _rate(lambda k, env=env: env.scene.step(), args, n, device)
+            full = _rate(lambda k, env=env, actions=actions: env.step(actions[k]), args, n, device)
+            del actions
+            for algo in algos:
+                trained = _train(env, task, algo, args, device, raw)
+                torch_gib, warp_gib = _mem(device)
+                rows.append(
+                    {
+                        "task": task,
+                        "worlds": n,
+                        "build_s": round(build, 1),
+                        "raw_env_steps_per_s": round(raw),
+                        "env_env_steps_per_s": round(full),
+                        **trained,
+                        "env_over_raw": round(full / raw, 3),
+                        "train_over_env": round(trained["train_env_steps_per_s"] / full, 3),
+                        "torch_peak_gib": torch_gib,
+                        "warp_mempool_peak_gib": warp_gib,
+                    }
+                )
+                print(rows[-1], flush=True)
+            del env
+    start = None
+    if args.cold:
+        start = {"worlds": min(args.worlds), "cold_s": _start_time(args, True), "warm_s": _start_time(args, False)}
+    name = device.name if device.is_cuda else (platform.processor() or platform.machine())
+    a = _algo_cfg(args)
+    meta = {
+        "device": str(device),
+        "device_name": name,
+        "commit": _commit(),
+        "worlds": list(args.worlds),
+        "steps": args.steps,
+        "iterations": args.iterations,
+        "num_steps_per_env": a.num_steps_per_env,
+        "hidden_dims": list(a.hidden_dims),
+        "height_scan_px": args.height_scan_px,
+    }
+    print(
+        f"\ndevice {device} ({name}), commit {meta['commit']}, worlds {meta['worlds']}, {args.steps} timed steps, "
+        f"{args.iterations} timed iterations x {a.num_steps_per_env} steps, hidden {list(a.hidden_dims)}"
+    )
+    print(
+        "| task | worlds | algo | raw [env-steps/s] | env [env-steps/s] | train [env-steps/s] | env / raw | "
+        "train / env | sim [ms/it] | env kernels [ms/it] | policy [ms/it] | learner [ms/it] | other [ms/it] | "
+        "torch peak [GiB] | warp peak [GiB] |"
+    )
+    print("|---|---:|---|" + "---:|" * 12)
+    for r in rows:
+        s = {k: f"{1e3 * v:.1f}" for k, v in r["split"].items()}
+        print(
+            f"| {r['task']} | {r['worlds']} | {r['algo']} | {r['raw_env_steps_per_s']:,} | "
+            f"{r['env_env_steps_per_s']:,} | {r['train_env_steps_per_s']:,} | {r['env_over_raw']:.2f} | "
+            f"{r['train_over_env']:.2f} | {s['simulation_s']} | {s['env_kernels_s']} | {s['policy_s']} | "
+            f"{s['learner_s']} | {s['other_s']} | {_fmt(r['torch_peak_gib'])} | {_fmt(r['warp_mempool_peak_gib'])} |"
+        )
+    if start is not None:
+        cold, warm = start["cold_s"], start["warm_s"]
+        print(f"\nstart to first iteration ({start['worlds']} worlds): cold {cold} s, warm {warm} s")
+    result = {"meta": meta, "rows": rows, "start": start}
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(result, indent=2) + "\n")
+    return result
+
+
+if __name__ == "__main__":
+    main(tyro.cli(Args))
