@@ -43,6 +43,13 @@ base (``height_scan.compute_terrain_height``) so that the target means the same 
 Foot contact input: ``foot_force`` (world_count, foot_count) normal force [N]; a foot is in contact when
 its force exceeds ``contact_threshold`` (a 0/1 flag array also works with a threshold of 0.5).
 
+Termination shaping (``finish_rewards``, after the done flags): with a pure penalty-plus-tracking reward a
+falling robot's per-step reward is negative, so ending an episode early raises its return and PPO learns to
+fall (measured here: returns rose while episodes shortened). ``finish_rewards`` optionally clips the total
+at 0 (legged_gym's ``only_positive_rewards``) and then adds a one-shot ``termination_penalty`` (reward
+units, not per second) to every world that terminated this step (a fall or a non-finite state, never a
+time-out), as legged_gym and IsaacLab's ``is_terminated`` term do.
+
 NaN policy: a non-finite term value is written as 0 (and so contributes 0 to ``total``; a non-finite
 weighted total is written as 0 too), so the learner never receives NaN; the env's ``detect_nonfinite``
 (metrics) resets the world and counts it.
@@ -306,6 +313,28 @@ def update_reward_state_kernel(
 
 
 @wp.kernel(enable_backward=False)
+def finish_rewards_kernel(
+    terminated: wp.array[float],
+    termination_penalty: float,
+    only_positive: int,
+    # outputs (updated in place)
+    total: wp.array[float],
+):
+    """Clip the total at 0 when ``only_positive`` and add ``termination_penalty`` where a world terminated.
+
+    Launch with dim=(world_count,). terminated: (world_count,) 0/1 (``resets.compute_dones``).
+    total: (world_count,) reward of this step.
+    """
+    world = wp.tid()
+    value = total[world]
+    if only_positive != 0:
+        value = wp.max(value, 0.0)
+    if terminated[world] != 0.0:
+        value = value + termination_penalty
+    total[world] = value
+
+
+@wp.kernel(enable_backward=False)
 def reset_reward_state_kernel(
     mask: wp.array[wp.int32],
     # outputs (zeroed where mask != 0)
@@ -536,6 +565,34 @@ def update_reward_state(
         dim=world_count,
         inputs=[foot_force, actions, joint_qd, terms, weights, dt, contact_threshold, mask],
         outputs=[feet_air_time, last_actions, last_joint_qd, episode_sums],
+        device=device,
+    )
+
+
+def finish_rewards(
+    total: wp.array,
+    terminated: wp.array,
+    *,
+    termination_penalty: float,
+    only_positive: bool = False,
+) -> None:
+    """Once per control step, after ``resets.compute_dones``: ``total = max(total, 0)`` if ``only_positive``,
+    then ``total += termination_penalty`` where ``terminated`` (world_count,) float 0/1 is set.
+
+    total: ``wp.array[float]`` (world_count,), updated in place. termination_penalty: reward units
+    (one-shot; <= 0 to be a penalty, any finite value accepted).
+    """
+    (world_count,) = check_array("total", total, wp.float32, (None,))
+    device = total.device
+    check_array("terminated", terminated, wp.float32, (world_count,), device)
+    check_finite("termination_penalty", termination_penalty)
+    if world_count == 0:
+        return
+    wp.launch(
+        finish_rewards_kernel,
+        dim=world_count,
+        inputs=[terminated, float(termination_penalty), int(bool(only_positive))],
+        outputs=[total],
         device=device,
     )
 

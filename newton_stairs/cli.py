@@ -38,25 +38,49 @@ assets_app.command(author_app, name="author", help="Author USD robots and stairs
 
 @app.command(name="demo")
 def demo(
+    policy: str = "wheeled-gated-ppo-bc",
+    riser_heights: tuple[float, ...] | None = None,
+    episodes: int = 8,
+    episode_length_s: float = 10.0,
+    out: Path = REPO_ROOT / "runs" / "demo",
+    usd: bool = True,
+    device: str = "cpu",
+    scripted: bool = False,
     num_worlds: int = 4,
     seconds: float = 4.0,
     speed: float = 0.6,
-    riser_heights: tuple[float, ...] = (0.05, 0.10, 0.15, 0.20),
-    device: str | None = None,
 ) -> int:
-    """Builds wheeled-biped worlds in front of stairs and drives them into the first riser (CPU-sized).
+    """Evaluates a shipped policy on CPU at a few riser heights (table, eval.json/md/png) and writes a USD
+    animation of one episode; --scripted runs the policy-free balance-controller rollout instead.
 
     Args:
-        num_worlds: Parallel worlds; riser heights are assigned round-robin.
-        seconds: Simulated time [s].
-        speed: Commanded forward speed of the scripted balance controller [m/s].
-        riser_heights: Riser heights of the staircases [m].
-        device: Warp device ("cpu", "cuda:0"); default: Warp's preferred device.
+        policy: A shipped policy under policies/ (see policies/README.md) or a path to a policy.pt that has
+            its run's config.json beside it.
+        riser_heights: Riser heights [m]; default: the policy's task (5/10/15 cm wheeled, 10/16/20 cm biped).
+        episodes: Episodes per height.
+        episode_length_s: Episode length [s].
+        out: Folder of eval.json, eval.md, eval.png and episode.usda.
+        usd: Write the USD animation (episode.usda, Newton's USD viewer).
+        device: Warp / torch device ("cpu", "cuda:0").
+        scripted: The scripted wheel-balance rollout (no policy; the legs never lift).
+        num_worlds: --scripted: parallel worlds; riser heights are assigned round-robin.
+        seconds: --scripted: simulated time [s].
+        speed: --scripted: commanded forward speed of the balance controller [m/s].
     """
-    from newton_stairs.demo import format_results, run_rollout
+    if scripted:
+        from newton_stairs.demo import format_results, run_rollout
 
-    results, timing = run_rollout(num_worlds, seconds, speed, riser_heights, device=device)
-    print(format_results(results, timing, speed))
+        heights = riser_heights if riser_heights is not None else (0.05, 0.10, 0.15, 0.20)
+        results, timing = run_rollout(num_worlds, seconds, speed, heights, device=device)
+        print(format_results(results, timing, speed))
+        return 0
+    from newton_stairs.demo import run_policy_demo
+
+    check(episodes > 0, "episodes", f"must be > 0, got {episodes}")
+    check(episode_length_s > 0, "episode_length_s", f"must be > 0, got {episode_length_s}")
+    files = run_policy_demo(policy, riser_heights, episodes, episode_length_s, out, usd, device=device)
+    print(files[1].read_text())  # eval.md
+    print("wrote " + ", ".join(str(f) for f in files))
     return 0
 
 
@@ -319,6 +343,7 @@ def reproduce_contact_guided_cmd(
     episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
     max_envs: int = DEFAULT_EVAL.max_envs,
     teacher_seed: int = 0,
+    teacher_iterations: int | None = None,
     save_interval: int = 100,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
@@ -339,6 +364,7 @@ def reproduce_contact_guided_cmd(
         episode_length_s: Evaluation episode length [s]; default: the task's.
         max_envs: Parallel worlds of the evaluation at most.
         teacher_seed: Seed of the teacher run.
+        teacher_iterations: Iterations of the teacher stage; default: --iterations.
         save_interval: Iterations between checkpoints.
     """
     from newton_stairs.experiments import ReproduceCfg, reproduce_contact_guided
@@ -353,6 +379,7 @@ def reproduce_contact_guided_cmd(
         num_envs=num_envs,
         device=device,
         teacher_seed=teacher_seed,
+        teacher_iterations=teacher_iterations,
         save_interval=save_interval,
         algo_cfg=algo_cfg,
         eval=eval_cfg,
@@ -372,41 +399,26 @@ def _eval_cfg(device: str, episodes: int | None, episode_length_s: float | None,
     return EvalCfg(episodes=episodes, episode_length_s=episode_length_s, max_envs=max_envs, **fields)
 
 
-@sweep_app.command(name="perception")
-def sweep_perception_cmd(
-    px: tuple[float, ...] = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25),
-    iterations: int | None = None,
-    seed: int = 0,
-    episodes: int | None = None,
-    root: Path = REPO_ROOT / "runs" / "sweep" / "perception",
-    num_envs: int | None = None,
-    device: str = "auto",
-    episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
-    max_envs: int = DEFAULT_EVAL.max_envs,
-    tolerance: float = 0.01,
-    threshold: float = 0.5,
-    save_interval: int = 100,
-    algo_cfg: AlgoCfg = DEFAULT_ALGO,
+def _sweep(
+    root: Path,
+    px: tuple[float, ...],
+    iterations: int | None,
+    minutes: float | None,
+    seed: int,
+    episodes: int | None,
+    num_envs: int | None,
+    device: str,
+    episode_length_s: float | None,
+    max_envs: int,
+    search: str,
+    grid_step: float,
+    tolerance: float,
+    threshold: float,
+    cot_heights: tuple[float, ...],
+    trace_height: float,
+    save_interval: int,
+    algo_cfg: AlgoCfg,
 ) -> int:
-    """Per height-scan length P_x: trains biped-stairs (PPO) and bisects its max single-step height.
-
-    Writes <root>/report/px<P_x>.json, sweep.json and sweep.png (max step height vs P_x). Re-running skips
-    finished training and measurements.
-
-    Args:
-        px: Height-scan lengths P_x [m], each in [0, 1.25].
-        iterations: Training iterations per P_x; default 1500 on a GPU, 2 on the CPU.
-        seed: Training seed.
-        episodes: Episodes per probed step height; default 1000 on a GPU, 8 on the CPU.
-        root: Sweep folder: px<P_x>/ run folders and report/.
-        num_envs: Parallel worlds of training; default 4096 on a GPU, 8 on the CPU.
-        device: "auto" (cuda:0 if present, else cpu), "cpu" or "cuda:N".
-        episode_length_s: Probe episode length [s]; default: the task's.
-        max_envs: Parallel worlds of a probe at most.
-        tolerance: Bisection stops when [pass, fail] is at most this wide [m].
-        threshold: Success rate a height must reach to count as climbed.
-        save_interval: Iterations between checkpoints.
-    """
     from newton_stairs.experiments import SweepCfg, sweep_perception
 
     iterations, num_envs = _sizes(iterations, num_envs, device)
@@ -415,16 +427,109 @@ def sweep_perception_cmd(
         root=root,
         px=px,
         iterations=iterations,
+        minutes=minutes,
         seed=seed,
         num_envs=num_envs,
         device=device,
         save_interval=save_interval,
         algo_cfg=algo_cfg,
         eval=eval_cfg,
+        search=search,
+        grid_step=grid_step,
         tolerance=tolerance,
         threshold=threshold,
+        cot_heights=cot_heights,
+        trace_height=trace_height,
     )
     return sweep_perception(cfg)
+
+
+_SWEEP_ARGS = """
+    Args:
+        px: Height-scan lengths P_x [m], each in [0, 1.25].
+        iterations: Training iterations per P_x; default 1500 on a GPU, 2 on the CPU.
+        minutes: Wall budget of this invocation; no stage starts once it is spent (a started one finishes).
+        seed: Training seed.
+        episodes: Episodes per probed height; default 1000 on a GPU, 8 on the CPU.
+        root: Sweep folder: px<P_x>/ run folders and report/.
+        num_envs: Parallel worlds of training; default 4096 on a GPU, 8 on the CPU.
+        device: "auto" (cuda:0 if present, else cpu), "cpu" or "cuda:N".
+        episode_length_s: Probe episode length [s]; default: the task's.
+        max_envs: Parallel worlds of a probe at most.
+        search: grid (every grid-step height of 0.05-0.50 m in one pass) or bisect.
+        grid_step: Height step of the grid search [m].
+        tolerance: Bisection stops when [pass, fail] is at most this wide [m].
+        threshold: Success rate a height must reach to count as climbed.
+        cot_heights: Riser heights of the cost-of-transport measurement on stairs [m] (fig. 6).
+        trace_height: Riser height of the joint trace through the walk-to-stairs transition [m] (fig. 4).
+        save_interval: Iterations between checkpoints.
+"""
+
+
+@sweep_app.command(name="perception")
+def sweep_perception_cmd(
+    px: tuple[float, ...] = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25),
+    iterations: int | None = None,
+    minutes: float | None = None,
+    seed: int = 0,
+    episodes: int | None = None,
+    root: Path = REPO_ROOT / "runs" / "sweep" / "perception",
+    num_envs: int | None = None,
+    device: str = "auto",
+    episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
+    max_envs: int = DEFAULT_EVAL.max_envs,
+    search: Literal["grid", "bisect"] = "grid",
+    grid_step: float = 0.05,
+    tolerance: float = 0.01,
+    threshold: float = 0.5,
+    cot_heights: tuple[float, ...] = (0.10, 0.16, 0.20),
+    trace_height: float = 0.10,
+    save_interval: int = 100,
+    algo_cfg: AlgoCfg = DEFAULT_ALGO,
+) -> int:
+    """Per height-scan length P_x: trains biped-stairs (PPO), then its max single step, cost of transport and
+    a joint trace.
+
+    Writes <root>/report/: px<P_x>.json, px<P_x>_cot.json, px<P_x>_trace.json, sweep.json, sweep.md,
+    sweep.png (max step and COT vs P_x) and trace.png. Re-running skips finished stages; exit 3 when
+    --minutes deferred stages.
+    """
+    return _sweep(**{k: v for k, v in locals().items()})
+
+
+@reproduce_app.command(name="prior-knowledge")
+def reproduce_prior_knowledge_cmd(
+    px: tuple[float, ...] = (0.0, 0.75),
+    iterations: int | None = None,
+    minutes: float | None = None,
+    seed: int = 0,
+    episodes: int | None = None,
+    root: Path = REPO_ROOT / "runs" / "reproduce" / "prior-knowledge",
+    num_envs: int | None = None,
+    device: str = "auto",
+    episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
+    max_envs: int = DEFAULT_EVAL.max_envs,
+    search: Literal["grid", "bisect"] = "grid",
+    grid_step: float = 0.05,
+    tolerance: float = 0.01,
+    threshold: float = 0.5,
+    cot_heights: tuple[float, ...] = (0.10, 0.16, 0.20),
+    trace_height: float = 0.10,
+    save_interval: int = 100,
+    algo_cfg: AlgoCfg = DEFAULT_ALGO,
+) -> int:
+    """The prior-knowledge seed's comparison: the biped without the height scan (P_x = 0) and with the
+    seed's best scan (P_x = 0.75 m), each trained, then max single step, cost of transport, joint trace.
+
+    The perception sweep restricted to its two headline P_x (``sweep perception`` runs all six); the same
+    report files under <root>/report/. Re-running skips finished stages; exit 3 when --minutes deferred
+    stages.
+    """
+    return _sweep(**{k: v for k, v in locals().items()})
+
+
+sweep_perception_cmd.__doc__ += _SWEEP_ARGS
+reproduce_prior_knowledge_cmd.__doc__ += _SWEEP_ARGS
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -226,8 +226,19 @@ class RewardCfg:
     air_time_target: float = 0.5
     """[s], eq. 6."""
     no_fly: Literal["at_least_one", "exactly_one"] = "at_least_one"
+    termination_penalty: float = -5.0
+    """One-shot reward added when a world falls (not on a time-out), in reward units (not per second).
+    Without it a falling robot's per-step reward is negative and PPO learns to end episodes early
+    (kernels/rewards.py, finish_rewards). 0 turns it off."""
+    only_positive: bool = False
+    """Clip each step's total at 0 before the termination penalty (legged_gym's only_positive_rewards)."""
 
     def __post_init__(self):
+        check(
+            math.isfinite(self.termination_penalty),
+            "rewards.termination_penalty",
+            f"must be finite, got {self.termination_penalty}",
+        )
         check(self.sigma > 0, "rewards.sigma", f"must be > 0, got {self.sigma}")
         for name, weight in self.weights:
             check(math.isfinite(weight), f"rewards.weights.{name}", f"must be finite, got {weight}")

@@ -1,7 +1,8 @@
-"""The README's main job (until a trained policy ships): a short CPU rollout of the wheeled biped.
+"""The README's main job: a shipped policy evaluated on CPU (``run_policy_demo``), with a USD animation of one
+episode (``record_usd``); and the scripted rollout that needs no policy (``run_rollout``, ``demo --scripted``).
 
-Builds ``num_worlds`` worlds of the wheeled biped in front of staircases of different riser heights,
-balances every robot with the scripted wheel controller (:mod:`newton_stairs.scripted`, legs held in
+The scripted rollout builds ``num_worlds`` worlds of the wheeled biped in front of staircases of different
+riser heights, balances every robot with the scripted wheel controller (:mod:`newton_stairs.scripted`, legs held in
 their default pose) and drives it at ``speed`` into the first riser. It prints, per world, what
 happened: distance covered, largest tilt, whether the robot stayed upright, and the wheel contact
 force at the first riser impact, the signal the contact-guided gate is built on. Without a policy the
@@ -12,10 +13,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from newton_stairs.config import RobotCfg, SimCfg, check
+from newton_stairs.config import REPO_ROOT, RobotCfg, SimCfg, check
+
+POLICIES = REPO_ROOT / "policies"
+"""Shipped policies: one folder each with policy.pt (TorchScript), config.json (its run's) and card.md."""
+DEFAULT_POLICY = "wheeled-gated-ppo-bc"
 
 UPRIGHT_TILT = 0.6
 """A base pitch above this [rad] (~34 deg) counts as fallen."""
@@ -107,3 +113,108 @@ def format_results(results: list[DemoResult], timing: dict[str, float], speed: f
         f"{timing['env_steps_per_s']:.0f} env-steps/s (scripted controller reads the state every step)"
     )
     return "\n".join(lines)
+
+
+# =================================================================================================
+# shipped policy: CPU evaluation and a USD animation
+# =================================================================================================
+
+
+def shipped_policies() -> list[str]:
+    """Names of the folders under ``policies/`` that hold a shipped policy."""
+    if not POLICIES.is_dir():
+        return []
+    return sorted(p.name for p in POLICIES.iterdir() if (p / "policy.pt").is_file() and (p / "config.json").is_file())
+
+
+def policy_path(policy: str) -> Path:
+    """``policies/<policy>/policy.pt`` for a shipped name, or a path to a policy.pt beside its config.json."""
+    path = Path(policy)
+    if path.suffix != ".pt":
+        path = POLICIES / policy / "policy.pt"
+    names = ", ".join(shipped_policies()) or "none"
+    check(path.is_file(), "policy", f"no shipped policy {policy!r} ({path} missing); shipped: {names}")
+    check((path.parent / "config.json").is_file(), "policy", f"{path.parent} has no config.json beside policy.pt")
+    return path
+
+
+def record_usd(spec, riser_height: float, path: Path, seconds: float = 6.0, seed: int = 0, device: str = "cpu") -> dict:
+    """One episode of one world on the task's staircase of ``riser_height``, written as a time-sampled USD
+    stage by Newton's USD viewer (``newton.viewer.ViewerUSD``, one frame per control step); opens in any USD
+    viewer (usdview, Omniverse, Blender). Returns the episode's summary (frames, climbed, fell)."""
+    import newton
+    import torch
+
+    from newton_stairs.env import StairsEnv
+    from newton_stairs.evaluation import EvalCfg, as_policy, eval_env_cfg, load_policy
+
+    cfg = EvalCfg(riser_heights=(riser_height,), episodes=1, seed=seed, episode_length_s=seconds, max_envs=1)
+    env = StairsEnv(eval_env_cfg(spec.task_cfg, cfg), device)
+    policy = as_policy(spec.policy) if spec.policy is not None else load_policy(spec.checkpoint, env)
+    env.reset(np.zeros(1, dtype=np.int32), seed)  # the staircase is placed at reset: set the model after it
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fps = round(1.0 / env.dt)
+    viewer = newton.viewer.ViewerUSD(str(path), fps=fps, num_frames=None)
+    viewer.set_model(env.scene.model)
+    frames, fell, climbed = 0, False, False
+    try:
+        with torch.inference_mode():
+            obs = env.get_observations()
+            for step in range(env.max_episode_length):
+                viewer.begin_frame(step * env.dt)
+                viewer.log_state(env.scene.state_0)
+                viewer.end_frame()
+                frames += 1
+                obs, _, dones, _ = env.step(policy(obs))
+                if bool(dones[0]):  # reset inside the step: the next state belongs to a new episode
+                    fell = bool(env.terminated.numpy()[0])
+                    climbed = bool(env.last_climbed.numpy()[0])
+                    break
+            else:
+                climbed = bool(env.climbed.numpy()[0])
+    finally:
+        viewer.close()
+    return {"usd": str(path), "frames": frames, "fps": fps, "riser_height": riser_height, "climbed": climbed,
+            "fell": fell}  # fmt: skip
+
+
+def run_policy_demo(
+    policy: str = DEFAULT_POLICY,
+    riser_heights: tuple[float, ...] | None = None,
+    episodes: int = 8,
+    episode_length_s: float | None = 10.0,
+    out: Path = REPO_ROOT / "runs" / "demo",
+    usd: bool = True,
+    usd_riser_height: float | None = None,
+    device: str = "cpu",
+    progress=print,
+) -> list[Path]:
+    """Evaluates a shipped policy on CPU at a few riser heights (eval.json / eval.md / eval.png in ``out``) and
+    records one episode as ``out/episode.usda``; returns the files written. ``riser_heights`` None takes
+    the shipped policy's task default (5 / 10 / 15 cm for the wheeled biped, 10 / 16 / 20 cm for the biped)."""
+    from newton_stairs.evaluation import EvalCfg, checkpoint_spec, evaluate_policies, write_report
+
+    path = policy_path(policy)
+    spec = checkpoint_spec(path, name=path.parent.name)
+    if riser_heights is None:
+        riser_heights = (0.05, 0.10, 0.15) if spec.task_cfg.robot.kind == "wheeled_biped" else (0.10, 0.16, 0.20)
+    cfg = EvalCfg(
+        riser_heights=tuple(riser_heights),
+        episodes=episodes,
+        episode_length_s=episode_length_s,
+        max_envs=len(riser_heights) * episodes,
+    )
+    progress(f"evaluating shipped policy {path.parent.name} ({spec.task_cfg.task}) on {device}")
+    results = evaluate_policies([spec], cfg, device, progress=progress)
+    files = write_report(results, out)
+    if usd:
+        height = usd_riser_height if usd_riser_height is not None else riser_heights[len(riser_heights) // 2]
+        episode = record_usd(spec, height, Path(out) / "episode.usda", seconds=episode_length_s or 10.0, device=device)
+        progress(
+            f"USD animation: {episode['usd']} ({episode['frames']} frames at {episode['fps']} fps, riser "
+            f"{100 * height:g} cm, {'climbed' if episode['climbed'] else 'did not climb'}"
+            f"{', fell' if episode['fell'] else ''})"
+        )
+        files.append(Path(episode["usd"]))
+    return files

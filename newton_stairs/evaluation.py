@@ -294,9 +294,11 @@ def checkpoint_spec(path: Path, name: str | None = None, task: str | None = None
         "task",
         f"{task} contradicts the run of {path} (task {train_cfg.env_task})",
     )
-    default = f"{train_cfg.algo}/{run.name}" + ("" if torchscript else f"/{path.stem}")
+    # the algo as trained: load_run_config rebuilds a student whose teacher file is gone as plain ppo
+    algo = json.loads((run / "config.json").read_text())["train"]["algo"]
+    default = f"{algo}/{run.name}" + ("" if torchscript else f"/{path.stem}")
     # the run's own env config (e.g. its height-scan length), so the policy sees the observations it trained on
-    return PolicySpec(name or default, env_cfg, checkpoint=path, method=train_cfg.algo)
+    return PolicySpec(name or default, env_cfg, checkpoint=path, method=algo)
 
 
 def load_policy(path: Path, env) -> Callable:
@@ -351,6 +353,12 @@ class EpisodeRecorder:
         self._steps = torch.zeros(n, dtype=torch.int64, device=env.device)
         self._climb_step = torch.zeros(n, dtype=torch.int64, device=env.device)  # 0: not climbed yet
         self._rows: list[np.ndarray] = []
+        # cost of transport (eq. 10) from the episode's start to the step it climbed, both energy forms
+        self._env = env
+        self._cot_now = [wp.zeros(n, dtype=float, device=env.wp_device) for _ in range(2)]
+        self._cot_now_t = [wp.to_torch(a) for a in self._cot_now]
+        self._cot = torch.full((n, 2), float("nan"), device=env.device)
+        self._cot_rows: list[np.ndarray] = []
 
     @property
     def finished(self) -> bool:
@@ -360,10 +368,21 @@ class EpisodeRecorder:
         """Call once after each ``env.step`` with the dones it returned."""
         import torch
 
+        from newton_stairs.kernels import metrics
+
         done = dones != 0
         self._steps += 1
         climbed_now = torch.where(done, self._last_climbed > 0, self._climbed != 0)
-        self._climb_step = torch.where((self._climb_step == 0) & climbed_now, self._steps, self._climb_step)
+        latch = (self._climb_step == 0) & climbed_now
+        self._climb_step = torch.where(latch, self._steps, self._climb_step)
+        # a running world that climbed this step: its energy and distance so far (a world done in the same
+        # step was reset already, so its climb keeps a NaN cost of transport)
+        env = self._env
+        for k, energy in enumerate((env.energy_signed, env.energy_positive)):
+            metrics.compute_cost_of_transport(
+                energy, env.x_start, env.base_pose, self._cot_now[k], mass=env.robot.total_mass
+            )
+            self._cot[:, k] = torch.where(latch & ~done, self._cot_now_t[k], self._cot[:, k])
         if not bool(done.any()):
             return
         worlds = done.nonzero()[:, 0]
@@ -380,13 +399,17 @@ class EpisodeRecorder:
         keep = self.counts[rows[:, 0]] < self.quotas[rows[:, 0]]  # a world appears once per step
         self.counts[rows[:, 0]] += 1
         self._rows.append(rows[keep])
+        self._cot_rows.append(self._cot[worlds].cpu().numpy()[keep])
         self._steps[worlds] = 0
         self._climb_step[worlds] = 0
+        self._cot[worlds] = float("nan")
 
     def table(self) -> dict[str, np.ndarray]:
         """Per recorded episode: world, success, climbed, fell, nonfinite, time_to_climb [s] (NaN if it never
-        climbed), length [s]."""
+        climbed), length [s], cot / cot_positive: cost of transport (eq. 10) from the start to the climb with
+        the signed / positive joint work (NaN if it never climbed)."""
         rows = np.concatenate(self._rows) if self._rows else np.zeros((0, 7), dtype=np.int64)
+        cot = np.concatenate(self._cot_rows) if self._cot_rows else np.zeros((0, 2))
         world, last_success, climbed, terminated, nonfinite, climb_step, steps = rows.T
         return {
             "world": world,
@@ -396,6 +419,8 @@ class EpisodeRecorder:
             "nonfinite": nonfinite == 1,
             "time_to_climb": np.where(climb_step > 0, climb_step * self.dt, np.nan),
             "length": steps * self.dt,
+            "cot": cot[:, 0].astype(np.float64),
+            "cot_positive": cot[:, 1].astype(np.float64),
         }
 
 
@@ -446,6 +471,11 @@ class HeightResult:
     """Episodes ended by a NaN/inf state (failures, counted apart)."""
     time_to_climb: float | None
     """Mean over the climbing episodes [s]; None when none climbed."""
+    cost_of_transport: float | None = None
+    """Median COT (eq. 10, signed joint work) from the start to the climb over the climbing episodes; None when
+    none climbed (the prior-knowledge seed's fig. 6)."""
+    cost_of_transport_positive: float | None = None
+    """The same with the positive joint work only (no credit for negative work)."""
 
     @classmethod
     def from_episodes(cls, riser_height: float, episodes: dict[str, np.ndarray]) -> HeightResult:
@@ -461,7 +491,18 @@ class HeightResult:
             falls=int(episodes["fell"].sum()),
             nonfinite=int(episodes["nonfinite"].sum()),
             time_to_climb=float(climb.mean()) if climb.size else None,
+            cost_of_transport=_median(episodes.get("cot"), episodes["climbed"]),
+            cost_of_transport_positive=_median(episodes.get("cot_positive"), episodes["climbed"]),
         )
+
+
+def _median(values: np.ndarray | None, rows: np.ndarray) -> float | None:
+    """Median of the finite values in ``rows``; None when there are none (or no column)."""
+    if values is None:
+        return None
+    chosen = values[rows]
+    chosen = chosen[np.isfinite(chosen)]
+    return float(np.median(chosen)) if chosen.size else None
 
 
 @dataclass(frozen=True)
@@ -610,6 +651,102 @@ def single_step_success(spec: PolicySpec, cfg: EvalCfg, device: str = "cpu") -> 
 
 
 # =================================================================================================
+# joint trace through the walk-to-stairs transition (prior-knowledge seed, Fig. 4)
+# =================================================================================================
+
+SAGITTAL_JOINTS = ("hip_pitch", "knee", "ankle")
+"""Joint-name suffixes of the sagittal-plane joints that Fig. 4 plots (those the robot has)."""
+
+
+def record_trace(
+    spec: PolicySpec, riser_height: float, seconds: float = 8.0, seed: int = 0, device: str = "cpu"
+) -> dict:
+    """One episode of one world on the task's staircase of ``riser_height``: per control step the time, base x,
+    and the angle [rad] and torque [N m] of every sagittal joint (both legs), until the episode ends.
+
+    Returns a JSON-ready dict: ``time``, ``base_x``, ``joints`` (names), ``angle`` / ``torque`` (steps x
+    joints), ``first_riser_x`` and ``last_riser_x`` [m] (the transition), ``fell``, ``climbed``.
+    """
+    import torch
+    import warp as wp
+
+    from newton_stairs.env import StairsEnv
+
+    cfg = EvalCfg(riser_heights=(riser_height,), episodes=1, seed=seed, episode_length_s=seconds, max_envs=1)
+    env = StairsEnv(eval_env_cfg(spec.task_cfg, cfg), device)
+    policy = as_policy(spec.policy) if spec.policy is not None else load_policy(spec.checkpoint, env)
+    names = env.robot.action_joints
+    columns = [i for i, n in enumerate(names) if n.endswith(SAGITTAL_JOINTS)]
+    joint_pos, joint_torque = wp.to_torch(env.joint_pos), wp.to_torch(env.joint_torque)
+    base = wp.to_torch(env.base_pose)
+    env.reset(np.zeros(1, dtype=np.int32), seed)
+    rows, fell = [], False
+    with torch.inference_mode():
+        obs = env.get_observations()
+        rows.append((0.0, float(base[0, 0]), joint_pos[0, columns].tolist(), joint_torque[0, columns].tolist()))
+        for step in range(1, env.max_episode_length + 1):
+            obs, _, dones, _ = env.step(policy(obs))
+            if bool(dones[0]):  # the world was reset within this step: its state is the next episode's
+                fell = bool(env.terminated.numpy()[0])
+                climbed = bool(env.last_climbed.numpy()[0])
+                break
+            rows.append(
+                (step * env.dt, float(base[0, 0]), joint_pos[0, columns].tolist(), joint_torque[0, columns].tolist())
+            )
+        else:
+            climbed = bool(env.climbed.numpy()[0])
+    level = env.terrain.levels[0]
+    return {
+        "riser_height": riser_height,
+        "control_dt": env.dt,
+        "joints": [names[i] for i in columns],
+        "time": [r[0] for r in rows],
+        "base_x": [r[1] for r in rows],
+        "angle": [r[2] for r in rows],
+        "torque": [r[3] for r in rows],
+        "first_riser_x": float(level.first_riser_x),
+        "last_riser_x": float(level.last_riser_x),
+        "fell": fell,
+        "climbed": climbed,
+    }
+
+
+def plot_trace(traces: dict[str, dict], path: Path) -> None:
+    """Fig. 4 layout: a row of joint angles and a row of joint torques per sagittal joint, one line per
+    policy (its first leg), with the stair phase (base past the first riser) shaded per policy."""
+    from matplotlib.figure import Figure
+
+    joints = sorted(
+        {n.split("_", 1)[1] for t in traces.values() for n in t["joints"]}, key=lambda j: SAGITTAL_JOINTS.index(j)
+    )
+    fig = Figure(figsize=(3.2 * len(joints), 5.2), layout="constrained")
+    axes = fig.subplots(2, len(joints), squeeze=False, sharex=True)
+    for k, (label, t) in enumerate(traces.items()):
+        time, x = np.asarray(t["time"]), np.asarray(t["base_x"])
+        angle, torque = np.asarray(t["angle"]).reshape(len(time), -1), np.asarray(t["torque"]).reshape(len(time), -1)
+        on_stairs = time[x >= t["first_riser_x"]]
+        for c, joint in enumerate(joints):
+            names = [n for n in t["joints"] if n.endswith(joint)]
+            if not names:
+                continue
+            column = t["joints"].index(names[0])
+            color = f"C{k}"
+            axes[0, c].plot(time, angle[:, column], color=color, label=label)
+            axes[1, c].plot(time, torque[:, column], color=color)
+            for row in (0, 1):
+                if on_stairs.size:
+                    axes[row, c].axvspan(on_stairs[0], time[-1], color=color, alpha=0.08)
+            axes[0, c].set_title(f"{names[0].split('_', 1)[0]} {joint.replace('_', ' ')}")
+    for c in range(len(joints)):
+        axes[0, c].set_ylabel("angle [rad]")
+        axes[1, c].set_ylabel("torque [N m]")
+        axes[1, c].set_xlabel("time [s]")
+    axes[0, 0].legend(fontsize="small")
+    fig.suptitle("Walk-to-stairs transition (shaded: base past the first riser)")
+    fig.savefig(path, dpi=120)
+
+
+# =================================================================================================
 # report
 # =================================================================================================
 
@@ -674,15 +811,17 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
         "## Per height",
         "",
         "| policy | task | riser [m] | trials | successes | success [%] | 95 % interval [%] | climbed | falls "
-        "| NaN resets | time to climb [s] |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| NaN resets | time to climb [s] | COT (eq. 10) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in results:
         for h in r.heights:
             climb = "-" if h.time_to_climb is None else f"{h.time_to_climb:.2f}"
+            cot = "-" if h.cost_of_transport is None else f"{h.cost_of_transport:.3f}"
             lines.append(
                 f"| {r.name} | {r.task} | {h.riser_height:.2f} | {h.trials} | {h.successes} | {_pct(h.success_rate)} "
-                f"| {_pct(h.interval[0])}-{_pct(h.interval[1])} | {h.climbed} | {h.falls} | {h.nonfinite} | {climb} |"
+                f"| {_pct(h.interval[0])}-{_pct(h.interval[1])} | {h.climbed} | {h.falls} | {h.nonfinite} | {climb} "
+                f"| {cot} |"
             )
     return "\n".join(lines) + "\n"
 

@@ -32,6 +32,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Literal
 
 from newton_stairs.config import REPO_ROOT, AlgoCfg, EnvCfg, biped_stairs, check
 from newton_stairs.evaluation import EvalCfg
@@ -116,11 +117,18 @@ class ReproduceCfg:
     num_envs: int = 4096
     device: str = "auto"
     teacher_seed: int = 0
+    teacher_iterations: int | None = None
+    """Iterations of the teacher stage; None: ``iterations``."""
     save_interval: int = 100
     algo_cfg: AlgoCfg = AlgoCfg()
     eval: EvalCfg = field(default_factory=EvalCfg)
 
     def __post_init__(self):
+        check(
+            self.teacher_iterations is None or self.teacher_iterations > 0,
+            "teacher_iterations",
+            f"must be > 0, got {self.teacher_iterations}",
+        )
         check(len(self.seeds) > 0, "seeds", "needs at least one seed")
         check(len(set(self.seeds)) == len(self.seeds), "seeds", f"must not repeat a seed, got {self.seeds}")
         check(self.iterations > 0, "iterations", f"must be > 0, got {self.iterations}")
@@ -142,8 +150,13 @@ def reproduce_contact_guided(cfg: ReproduceCfg, progress: Callable[[str], None] 
         "save_interval": cfg.save_interval,
         "algo_cfg": cfg.algo_cfg,
     }
+    teacher_iterations = cfg.iterations if cfg.teacher_iterations is None else cfg.teacher_iterations
     teacher_cfg = TrainCfg(
-        task="wheeled-stairs", algo="teacher", seed=cfg.teacher_seed, run_dir=root / "teacher", **common
+        task="wheeled-stairs",
+        algo="teacher",
+        seed=cfg.teacher_seed,
+        run_dir=root / "teacher",
+        **(common | {"max_iterations": teacher_iterations}),
     )
     teacher = train_stage("teacher", teacher_cfg, budget, progress)
     students: list[tuple[str, Path]] = []
@@ -199,25 +212,39 @@ def _eval_finished(report: Path, checkpoints: Sequence[Path], cfg: EvalCfg) -> b
 # prior-knowledge seed: perception sweep
 # =================================================================================================
 
+PAPER_MAX_STEP = {0.0: 0.16, 0.75: 0.42}
+"""Max single-step height [m] the prior-knowledge seed reports (Sec. III-B): 0.16 m without the scan,
+0.42 m at P_x = 0.75 m (the other P_x only as "exceeds 0.3 m")."""
+
 
 @dataclass(frozen=True)
 class SweepCfg:
-    """``newton-stairs sweep perception``."""
+    """``newton-stairs sweep perception`` / ``reproduce prior-knowledge``."""
 
     root: Path = REPO_ROOT / "runs" / "sweep" / "perception"
     px: tuple[float, ...] = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25)
     iterations: int = 1500
     seed: int = 0
+    minutes: float | None = None
     num_envs: int = 4096
     device: str = "auto"
     save_interval: int = 100
     algo_cfg: AlgoCfg = AlgoCfg()
     eval: EvalCfg = field(default_factory=EvalCfg)
-    """Episodes, seed, tread, speed and episode length of every single-step probe."""
+    """Episodes, seed, tread, speed and episode length of every probe."""
+    search: Literal["grid", "bisect"] = "grid"
+    """grid: every height low, low + grid_step, ... high in one pass (one env: cheap on a GPU); bisect: a
+    bisection of [low, high] to ``tolerance`` (one env per probe)."""
     low: float = 0.05
     high: float = 0.50
+    grid_step: float = 0.05
     tolerance: float = 0.01
     threshold: float = 0.5
+    cot_heights: tuple[float, ...] = (0.10, 0.16, 0.20)
+    """Riser heights of the cost-of-transport measurement on the task's staircase [m] (fig. 6)."""
+    trace_height: float = 0.10
+    """Riser height of the joint trace through the walk-to-stairs transition [m] (fig. 4)."""
+    trace_seconds: float = 8.0
 
     def __post_init__(self):
         check(len(self.px) > 0, "px", "needs at least one P_x")
@@ -225,26 +252,84 @@ class SweepCfg:
         for px in self.px:
             check(0 <= px <= 1.25, "px", f"each must be in [0, 1.25] m, got {px}")
         check(self.iterations > 0, "iterations", f"must be > 0, got {self.iterations}")
+        check(self.minutes is None or self.minutes > 0, "minutes", f"must be > 0, got {self.minutes}")
         check(self.num_envs > 0, "num_envs", f"must be > 0, got {self.num_envs}")
+        check(self.search in ("grid", "bisect"), "search", f"must be grid or bisect, got {self.search!r}")
         check(0.05 <= self.low < self.high <= 0.50, "low", f"need 0.05 <= low < high <= 0.50 m, got {self.low}")
+        check(self.grid_step > 0, "grid_step", f"must be > 0, got {self.grid_step}")
         check(self.tolerance > 0, "tolerance", f"must be > 0, got {self.tolerance}")
         check(0 < self.threshold <= 1, "threshold", f"must be in (0, 1], got {self.threshold}")
+        for h in (*self.cot_heights, self.trace_height):
+            check(0.05 <= h <= 0.50, "cot_heights", f"each riser height must be in [0.05, 0.50] m, got {h}")
+        check(self.trace_seconds > 0, "trace_seconds", f"must be > 0, got {self.trace_seconds}")
+
+    @property
+    def grid(self) -> tuple[float, ...]:
+        count = int(math.floor((self.high - self.low) / self.grid_step + 1e-9)) + 1
+        return tuple(round(self.low + k * self.grid_step, 6) for k in range(count))
+
+
+def cached_stage(
+    stage: str,
+    path: Path,
+    key: dict,
+    compute: Callable[[], dict],
+    budget: Budget,
+    progress: Callable[[str], None] = print,
+) -> dict | None:
+    """A measurement stage whose result is ``path`` (JSON); finished when the file holds ``key``'s values.
+    Returns the stored or computed dict, or None when deferred by the budget."""
+    key = json.loads(json.dumps(key))  # tuples -> lists, as stored
+    if path.is_file():
+        stored = json.loads(path.read_text())
+        if {k: stored.get(k) for k in key} == key:
+            _status(progress, stage, "skipped", 0.0, f"finished: {path}")
+            return stored
+    if budget.spent():
+        budget.deferred.append(stage)
+        _status(progress, stage, "deferred", 0.0, "the --minutes budget is spent")
+        return None
+    start = time.monotonic()
+    row = key | compute()
+    path.write_text(json.dumps(row, indent=2) + "\n")
+    _status(progress, stage, "ran", time.monotonic() - start, f"-> {path}")
+    return row
+
+
+def grid_step_height(success: Sequence[tuple[float, float]], threshold: float) -> float | None:
+    """Largest height whose success rate is >= threshold among (height, rate) pairs; None when none is."""
+    passing = [h for h, rate in success if rate >= threshold]
+    return max(passing) if passing else None
 
 
 def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> int:
-    """Per P_x: train, bisect the max single step; then sweep.json + sweep.png. Returns the exit code."""
-    from newton_stairs.evaluation import PolicySpec, max_step_height, single_step_success
+    """Per P_x: train, measure the max single step, the cost of transport and a joint trace; then the report
+    (sweep.json, sweep.png, trace.png). Returns the exit code (0, or 3 when the budget deferred stages)."""
+    from newton_stairs.evaluation import (
+        PolicySpec,
+        evaluate_policies,
+        max_step_height,
+        plot_trace,
+        record_trace,
+        single_step_success,
+    )
     from newton_stairs.runner import resolve_device
 
-    budget = Budget(None)
+    budget = Budget(cfg.minutes)
     root, report = Path(cfg.root), Path(cfg.root) / "report"
     report.mkdir(parents=True, exist_ok=True)
     device = resolve_device(cfg.device)
-    search = {"low": cfg.low, "high": cfg.high, "tolerance": cfg.tolerance, "threshold": cfg.threshold}
-    rows = []
+    e = cfg.eval
+    if cfg.search == "grid":
+        search = {"search": "grid", "heights": cfg.grid, "threshold": cfg.threshold}
+    else:
+        search = {"search": "bisect", "low": cfg.low, "high": cfg.high, "tolerance": cfg.tolerance}
+        search["threshold"] = cfg.threshold
+    rows, traces = [], {}
     for px in cfg.px:
         name = f"px{px:g}"
-        env_cfg = dataclasses.replace(biped_stairs(height_scan_px=px), num_envs=cfg.num_envs, seed=cfg.seed)
+        task_cfg = biped_stairs(height_scan_px=px)
+        env_cfg = dataclasses.replace(task_cfg, num_envs=cfg.num_envs, seed=cfg.seed)
         train_cfg = TrainCfg(
             task="biped-stairs",
             algo="ppo",
@@ -257,47 +342,121 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
             algo_cfg=cfg.algo_cfg,
         )
         checkpoint = train_stage(f"train/{name}", train_cfg, budget, progress, env_cfg=env_cfg)
-        path = report / f"{name}.json"
-        measured = {
-            "px": px,
-            "checkpoint": str(checkpoint),
-            "episodes": cfg.eval.episodes,
-            "eval_seed": cfg.eval.seed,
-            **search,
-        }
-        if path.is_file() and {k: v for k, v in json.loads(path.read_text()).items() if k in measured} == measured:
-            row = json.loads(path.read_text())
-            _status(progress, f"measure/{name}", "skipped", 0.0, f"finished: {path}")
-        else:
-            start = time.monotonic()
-            spec = PolicySpec(name, biped_stairs(height_scan_px=px), checkpoint=checkpoint, method="ppo")
-            found = max_step_height(single_step_success(spec, cfg.eval, device), **search)
-            row = measured | {"max_step_height": found.height, "probes": [list(p) for p in found.probes]}
-            path.write_text(json.dumps(row, indent=2) + "\n")
-            _status(progress, f"measure/{name}", "ran", time.monotonic() - start, f"-> {path}")
-        rows.append(row)
-    files = write_sweep_report(rows, report)
-    progress(f"wrote {', '.join(str(f) for f in files)}")
+        if checkpoint is None:
+            for part in ("measure", "cot", "trace"):
+                budget.deferred.append(f"{part}/{name}")
+            continue
+        spec = PolicySpec(name, task_cfg, checkpoint=checkpoint, method="ppo")
+        common = {"px": px, "checkpoint": str(checkpoint), "episodes": e.episodes, "eval_seed": e.seed}
+
+        def measure(spec=spec):
+            if cfg.search == "bisect":
+                found = max_step_height(
+                    single_step_success(spec, e, device), cfg.low, cfg.high, cfg.tolerance, cfg.threshold
+                )
+                return {"max_step_height": found.height, "probes": [list(p) for p in found.probes]}
+            one_step = dataclasses.replace(e, riser_heights=cfg.grid, num_steps=1)
+            result = evaluate_policies([spec], one_step, device)[0]
+            probes = [(h.riser_height, h.success_rate) for h in result.heights]
+            return {"max_step_height": grid_step_height(probes, cfg.threshold), "probes": [list(p) for p in probes]}
+
+        def cot(spec=spec):
+            stairs = dataclasses.replace(e, riser_heights=tuple(cfg.cot_heights))
+            result = evaluate_policies([spec], stairs, device)[0]
+            return {"cot": [dataclasses.asdict(h) | {"interval": list(h.interval)} for h in result.heights]}
+
+        def trace(spec=spec):
+            return record_trace(spec, cfg.trace_height, cfg.trace_seconds, e.seed, device)
+
+        measured = cached_stage(f"measure/{name}", report / f"{name}.json", common | search, measure, budget, progress)
+        cot_key = common | {"cot_heights": cfg.cot_heights}
+        costs = cached_stage(f"cot/{name}", report / f"{name}_cot.json", cot_key, cot, budget, progress)
+        trace_key = {"px": px, "checkpoint": str(checkpoint), "trace_height": cfg.trace_height}
+        trace_key |= {"trace_seconds": cfg.trace_seconds, "eval_seed": e.seed}
+        traced = cached_stage(f"trace/{name}", report / f"{name}_trace.json", trace_key, trace, budget, progress)
+        if measured is not None:
+            rows.append(measured | {"cot": costs["cot"] if costs is not None else None})
+        if traced is not None:
+            traces[f"P_x = {px:g} m"] = traced
+    if rows:
+        files = write_sweep_report(rows, report)
+        if traces:
+            plot_trace(traces, report / "trace.png")
+            files.append(report / "trace.png")
+        progress(f"wrote {', '.join(str(f) for f in files)}")
+    if budget.deferred:
+        progress(f"{len(budget.deferred)} stage(s) deferred; run again to continue")
+        return BUDGET_SPENT
     return 0
 
 
 def write_sweep_report(rows: Sequence[dict], out_dir: Path) -> list[Path]:
-    """sweep.json (the per-P_x rows) and sweep.png: max single-step height vs P_x (None plotted at 0, as x)."""
+    """sweep.json (the per-P_x rows), sweep.md and sweep.png: (a) max single-step height vs P_x with the
+    seed's reported values (fig. 3), (b) cost of transport vs P_x per riser height (fig. 6)."""
     from matplotlib.figure import Figure
 
-    files = [Path(out_dir) / "sweep.json", Path(out_dir) / "sweep.png"]
-    files[0].write_text(json.dumps({"results": list(rows)}, indent=2) + "\n")
-    fig = Figure(figsize=(5.0, 3.6), layout="constrained")
-    ax = fig.add_subplot()
+    out_dir = Path(out_dir)
+    files = [out_dir / "sweep.json", out_dir / "sweep.md", out_dir / "sweep.png"]
+    files[0].write_text(json.dumps({"results": list(rows), "paper_max_step_height": PAPER_MAX_STEP}, indent=2) + "\n")
+    files[1].write_text(format_sweep_markdown(rows))
+    fig = Figure(figsize=(10.0, 3.8), layout="constrained")
+    ax, ax_cot = fig.subplots(1, 2)
     px = [r["px"] for r in rows]
     height = [100 * r["max_step_height"] if r["max_step_height"] is not None else math.nan for r in rows]
-    ax.plot(px, height, "o-", label="max step height")
+    ax.plot(px, height, "o-", label="this repo")
+    ax.plot(list(PAPER_MAX_STEP), [100 * v for v in PAPER_MAX_STEP.values()], "s", color="gray", label="paper")
     failed = [p for p, r in zip(px, rows, strict=True) if r["max_step_height"] is None]
     if failed:
-        ax.plot(failed, [0.0] * len(failed), "x", color="tab:red", label=f"< {100 * rows[0]['low']:g} cm")
+        lowest = min(p[0] for p in rows[0]["probes"]) if rows[0].get("probes") else 0.05
+        ax.plot(failed, [0.0] * len(failed), "x", color="tab:red", label=f"< {100 * lowest:g} cm")
     ax.set_xlabel("height scan length P_x [m]")
     ax.set_ylabel("max single-step height [cm]")
-    ax.set_title(f"Max single step (>= {100 * rows[0]['threshold']:g} % success)")
+    ax.set_title(f"(a) Max single step (>= {100 * rows[0]['threshold']:g} % success)")
     ax.legend(fontsize="small")
-    fig.savefig(files[1], dpi=120)
+    heights = sorted({c["riser_height"] for r in rows if r.get("cot") for c in r["cot"]})
+    for k, h in enumerate(heights):
+        values = []
+        for r in rows:
+            match = [c for c in (r.get("cot") or []) if c["riser_height"] == h]
+            value = match[0]["cost_of_transport"] if match else None
+            values.append(math.nan if value is None else value)
+        ax_cot.plot(px, values, "o-", color=f"C{k}", label=f"{100 * h:g} cm")
+    ax_cot.set_xlabel("height scan length P_x [m]")
+    ax_cot.set_ylabel("COT (eq. 10)")
+    ax_cot.set_title("(b) Cost of transport, climbing episodes (median)")
+    if heights:
+        ax_cot.legend(fontsize="small", title="riser")
+    fig.savefig(files[2], dpi=120)
     return files
+
+
+def format_sweep_markdown(rows: Sequence[dict]) -> str:
+    """The sweep's table: per P_x the max single step (and the paper's), and success / COT per COT height."""
+    heights = sorted({c["riser_height"] for r in rows if r.get("cot") for c in r["cot"]})
+    lines = [
+        "# Perception sweep (prior-knowledge seed)",
+        "",
+        f"Max single step: largest probed height with success >= {100 * rows[0]['threshold']:g} % "
+        f"({rows[0]['episodes']} episodes per height, {rows[0]['search']} search). COT: eq. 10 with the signed "
+        "joint work, from the episode start to the climb, median over climbing episodes; '-' where none climbed.",
+        "",
+        "| P_x [m] | max step [m] | paper [m] | "
+        + " | ".join(f"{100 * h:g} cm: success / COT" for h in heights)
+        + " |",
+        "|---|---|---|" + "---|" * len(heights),
+    ]
+    for r in rows:
+        step = "-" if r["max_step_height"] is None else f"{r['max_step_height']:.2f}"
+        paper = PAPER_MAX_STEP.get(r["px"])
+        cells = []
+        for h in heights:
+            match = [c for c in (r.get("cot") or []) if c["riser_height"] == h]
+            if not match:
+                cells.append("-")
+                continue
+            c = match[0]
+            value = "-" if c["cost_of_transport"] is None else f"{c['cost_of_transport']:.3f}"
+            cells.append(f"{100 * c['success_rate']:.1f} % / {value}")
+        row = f"| {r['px']:g} | {step} | {'-' if paper is None else f'{paper:.2f}'} | " + " | ".join(cells)
+        lines.append(row + " |")
+    return "\n".join(lines) + "\n"

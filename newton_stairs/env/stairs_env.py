@@ -255,7 +255,10 @@ class StairsEnv(VecEnv):
         self.dones_t = wp.to_torch(self.reset_mask)
         self.time_outs_t = wp.to_torch(self.time_outs)
         self._episode_length_t = wp.to_torch(self.episode_length)
-        views = ("completed", "last_sums", "last_success", "last_climbed", "level", "nan_resets", "command_range")
+        views = (
+            "completed", "last_sums", "last_success", "last_climbed", "level", "nan_resets", "command_range",
+            "terminated",
+        )  # fmt: skip
         self._log_views = {name: wp.to_torch(getattr(self, name)) for name in views}
         self._log_views["riser_heights"] = torch.as_tensor(self.terrain.riser_heights, device=self.device)
         self._bc_views = [wp.to_torch(bufs["bc_weight"]) for bufs in self.obs_sets if "bc_weight" in bufs]
@@ -382,6 +385,10 @@ class StairsEnv(VecEnv):
         resets.compute_dones(
             self.episode_length, self.fallen, self.nonfinite, self.time_outs, self.terminated, self.reset_mask,
             self.nan_resets, max_episode_length=self.max_episode_length,
+        )  # fmt: skip
+        rewards.finish_rewards(
+            self.reward, self.terminated,
+            termination_penalty=cfg.rewards.termination_penalty, only_positive=cfg.rewards.only_positive,
         )  # fmt: skip
         episode.snapshot_episodes(
             self.reset_mask, self.episode_sums, self.success, self.climbed,
@@ -574,5 +581,6 @@ class StairsEnv(VecEnv):
             gates = self._bc_views[self.parity].mean(0)
             log["/gates/w"], log["/gates/up"], log["/gates/down"] = gates[0], gates[1], gates[2]
         log["/health/nan_resets"] = t["nan_resets"].float().sum()
+        log["/episode/terminated_per_step"] = t["terminated"].mean()
         log["/commands/lin_vel_x_lo"], log["/commands/lin_vel_x_hi"] = t["command_range"][0], t["command_range"][1]
         return log

@@ -46,8 +46,10 @@ def test_author_all_reproduces_committed_assets(tmp_path):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["demo", "--num-worlds", "0"], "error: --num-worlds must be > 0, got 0"),
-        (["demo", "--seconds", "-1"], "error: --seconds must be > 0, got -1.0"),
+        (["demo", "--scripted", "--num-worlds", "0"], "error: --num-worlds must be > 0, got 0"),
+        (["demo", "--scripted", "--seconds", "-1"], "error: --seconds must be > 0, got -1.0"),
+        (["demo", "--episodes", "0"], "error: --episodes must be > 0, got 0"),
+        (["demo", "--policy", "no-such-policy"], "error: --policy no shipped policy 'no-such-policy'"),
         (["assets", "author", "stairs", "--riser-height", "0.01"], "error: --riser-height must be in [0.05, 0.50] m"),
     ],
 )
@@ -59,7 +61,7 @@ def test_bad_values_give_one_line_error_and_exit_2(argv, message, capsys):
 
 @pytest.mark.slow
 def test_demo_reports_each_world(capsys):
-    argv = ["demo", "--num-worlds", "2", "--seconds", "3.5", "--riser-heights", "0.1", "--device", "cpu"]
+    argv = ["demo", "--scripted", "--num-worlds", "2", "--seconds", "3.5", "--riser-heights", "0.1", "--device", "cpu"]
     assert main(argv) == 0
     out = capsys.readouterr().out
     rows = [line for line in out.splitlines() if line.startswith("| 0 ") or line.startswith("| 1 ")]

@@ -14,6 +14,7 @@ from newton_stairs.config import REPO_ROOT, ConfigError, TerrainCfg, wheeled_sta
 from newton_stairs.evaluation import (
     EpisodeRecorder,
     EvalCfg,
+    HeightResult,
     classify_episode,
     max_step_height,
     reset_all_worlds,
@@ -222,6 +223,12 @@ def test_env_latched_flags_classify_the_three_scenarios():
     assert table["time_to_climb"][0] == pytest.approx(env.dt) and np.isnan(table["time_to_climb"][2:]).all()
     assert table["length"][[0, 2]] == pytest.approx([cfg.episode_length_s] * 2)
     assert table["length"][1] == pytest.approx(11 * env.dt) and table["length"][3] == pytest.approx(env.dt)
+    # cost of transport up to the climb: only the climbing episodes have one; positive work is >= 0 and
+    # at least the signed work
+    assert np.isfinite(table["cot"][:2]).all() and np.isnan(table["cot"][2:]).all()
+    assert (table["cot_positive"][:2] >= 0).all() and (table["cot_positive"][:2] >= table["cot"][:2] - 1e-6).all()
+    result = HeightResult.from_episodes(0.10, table)
+    assert result.cost_of_transport == pytest.approx(float(np.median(table["cot"][:2])))
 
 
 # --------------------------------------------------------------------------------------------------

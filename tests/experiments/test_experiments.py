@@ -78,19 +78,44 @@ def test_spent_budget_defers_every_stage(tmp_path, capsys):
     assert not list(tmp_path.rglob("model_*.pt"))
 
 
+SWEEP_FAST = ["--grid-step", "0.45", "--cot-heights", "0.1", "--trace-height", "0.1"]
+
+
 def test_sweep_perception_writes_its_report(tmp_path, capsys):
-    argv = ["sweep", "perception", "--root", str(tmp_path), "--px", "0", "0.25", "--tolerance", "0.2"]
+    argv = ["sweep", "perception", "--root", str(tmp_path), "--px", "0", "0.25", *SWEEP_FAST]
     assert main([*argv, *TINY]) == 0
     report = tmp_path / "report"
-    assert {p.name for p in report.iterdir()} == {"px0.json", "px0.25.json", "sweep.json", "sweep.png"}
+    per_px = {f"px{p}{part}.json" for p in ("0", "0.25") for part in ("", "_cot", "_trace")}
+    assert {p.name for p in report.iterdir()} == per_px | {"sweep.json", "sweep.md", "sweep.png", "trace.png"}
     rows = json.loads((report / "sweep.json").read_text())["results"]
     assert [r["px"] for r in rows] == [0.0, 0.25]
     for r in rows:
-        assert r["probes"] and (r["max_step_height"] is None or 0.05 <= r["max_step_height"] <= 0.5)
+        # grid search: 0.05 and 0.50 m, each probed once, in one pass
+        assert [p[0] for p in r["probes"]] == [0.05, 0.5]
+        assert r["max_step_height"] is None or r["max_step_height"] in (0.05, 0.5)
+        assert [c["riser_height"] for c in r["cot"]] == [0.1] and r["cot"][0]["trials"] == 2
+    trace = json.loads((report / "px0_trace.json").read_text())
+    assert trace["joints"] == [f"{side}_{j}" for side in ("left", "right") for j in ("hip_pitch", "knee", "ankle")]
+    assert len(trace["time"]) == len(trace["angle"]) == len(trace["torque"]) >= 1
+    assert "| 0 | " in (report / "sweep.md").read_text() and "0.16" in (report / "sweep.md").read_text()
     capsys.readouterr()
     assert main([*argv, *TINY]) == 0
     statuses = _statuses(capsys.readouterr().out)
-    assert set(statuses.values()) == {"skipped"} and len(statuses) == 4
+    assert set(statuses.values()) == {"skipped"} and len(statuses) == 8
+
+
+def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
+    argv = ["reproduce", "prior-knowledge", "--root", str(tmp_path), "--search", "bisect", "--tolerance", "0.3"]
+    argv += ["--cot-heights", "0.1", "--trace-height", "0.1", *TINY]
+    assert main([*argv, "--minutes", "1e-9"]) == 3  # budget spent before the first stage
+    assert set(_statuses(capsys.readouterr().out).values()) == {"deferred"}
+    assert main(argv) == 0
+    statuses = _statuses(capsys.readouterr().out)
+    assert list(statuses) == [f"{part}/px{p}" for p in ("0", "0.75") for part in ("train", "measure", "cot", "trace")]
+    assert set(statuses.values()) == {"ran"}
+    rows = json.loads((tmp_path / "report" / "sweep.json").read_text())["results"]
+    assert [r["px"] for r in rows] == [0.0, 0.75] and all(r["search"] == "bisect" for r in rows)
+    assert all(r["probes"][0][0] == 0.05 for r in rows)  # bisection probes low first
 
 
 @pytest.mark.parametrize(
@@ -99,6 +124,8 @@ def test_sweep_perception_writes_its_report(tmp_path, capsys):
         (["reproduce", "contact-guided", "--seeds", "0", "0"], "--seeds"),
         (["reproduce", "contact-guided", "--iterations", "0"], "--iterations"),
         (["sweep", "perception", "--px", "2.0"], "--px"),
+        (["sweep", "perception", "--cot-heights", "0.6"], "--cot-heights"),
+        (["reproduce", "contact-guided", "--teacher-iterations", "0"], "--teacher-iterations"),
     ],
 )
 def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):

@@ -9,6 +9,7 @@ from newton_stairs.kernels.rewards import (
     PRIOR_KNOWLEDGE_TERMS,
     compute_contact_guided_rewards,
     compute_prior_knowledge_rewards,
+    finish_rewards,
     prior_knowledge_term_names,
     reset_reward_state,
     update_reward_state,
@@ -430,3 +431,39 @@ def test_launcher_validation(device, npref):
             total=out["total"],
             base_height_target=0.4,
         )
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+@pytest.mark.parametrize("only_positive", [False, True])
+def test_finish_rewards_matches_reference(device, world_count, only_positive):
+    rng = np.random.default_rng(world_count)
+    total = rng.normal(0.0, 1.0, world_count).astype(np.float32)
+    terminated = (rng.random(world_count) < 0.3).astype(np.float32)
+    want = np.maximum(total, 0.0) if only_positive else total.copy()
+    want = want + np.float32(-5.0) * terminated
+    out = wp.array(total, device=device)
+    finish_rewards(out, wp.array(terminated, device=device), termination_penalty=-5.0, only_positive=only_positive)
+    np.testing.assert_allclose(out.numpy(), want, rtol=1e-6, atol=1e-6)
+
+
+def test_finish_rewards_edge_cases(device):
+    # a time-out (terminated 0) gets no penalty; clipping happens before the penalty (legged_gym order),
+    # so a terminated world's reward can be below 0 even with only_positive; penalty 0 changes nothing.
+    total = wp.array(np.array([-1.0, -1.0, 2.0, 0.0], np.float32), device=device)
+    terminated = wp.array(np.array([0.0, 1.0, 1.0, 0.0], np.float32), device=device)
+    finish_rewards(total, terminated, termination_penalty=-3.0, only_positive=True)
+    np.testing.assert_array_equal(total.numpy(), [0.0, -3.0, -1.0, 0.0])
+    finish_rewards(total, terminated, termination_penalty=0.0)
+    np.testing.assert_array_equal(total.numpy(), [0.0, -3.0, -1.0, 0.0])
+    empty = wp.zeros(0, dtype=float, device=device)
+    finish_rewards(empty, empty, termination_penalty=-1.0)  # no worlds: no launch
+
+
+def test_finish_rewards_validation(device):
+    total = wp.zeros(3, dtype=float, device=device)
+    with pytest.raises(ValueError, match=r"^terminated: expected shape \(3,\), got \(2,\)"):
+        finish_rewards(total, wp.zeros(2, dtype=float, device=device), termination_penalty=-1.0)
+    with pytest.raises(ValueError, match="^termination_penalty: must be finite"):
+        finish_rewards(total, total, termination_penalty=float("nan"))
+    with pytest.raises(ValueError, match="^terminated: expected dtype"):
+        finish_rewards(total, wp.zeros(3, dtype=wp.int32, device=device), termination_penalty=-1.0)

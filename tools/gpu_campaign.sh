@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# One device call of the training campaign (issue 6), after the ../shared/gpu/ bundle and
+# `source /tmp/gpu_env.sh`. Every stage is bounded so the call ends inside the per-call limit, and the
+# results land in $OUT: the pipeline's logs, eval/sweep reports and configs (one .tgz), the final
+# checkpoint of every run (one file each, for resuming and for shipping), and the console log.
+#
+#   bash tools/gpu_campaign.sh contact-guided TEACHER_ITERS STUDENT_ITERS [EPISODES]
+#   bash tools/gpu_campaign.sh prior-knowledge ITERS [EPISODES]
+#   bash tools/gpu_campaign.sh bench                      # tools/bench.py at 1024-16384 worlds (issue 7)
+#
+# GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; DEVICE and NUM_ENVS (cuda:0, 4096) allow a CPU
+# smoke run. Re-running a phase on the same tree resumes it (the pipelines skip finished stages), which is
+# how a campaign continues over several calls.
+set -u
+export PYTHONUNBUFFERED=1
+phase=$1; shift
+out=${OUT:-/tmp/out}
+mkdir -p "$out"
+deadline=$(( $(date +%s) + ${GPU_CAMPAIGN_SECONDS:-560} ))
+left() { echo $(( deadline - $(date +%s) )); }
+{ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader; git rev-parse --short HEAD; } \
+  > "$out/gpu.txt" 2>/dev/null
+log="$out/$phase.log"
+run() {  # bounded command, 25 s kept back for collecting the results
+  local limit=$(( $(left) - 25 ))
+  [ "$limit" -gt 10 ] || { echo "skipped (no time left): $*" >> "$log"; return; }
+  echo "=== $* ($(left) s left, $(date -u +%H:%M:%S))" >> "$log"
+  timeout "$limit" "$@" 2>&1 | grep -v "^Module" >> "$log"
+  echo "=== exit ${PIPESTATUS[0]} ($(date -u +%H:%M:%S))" >> "$log"
+}
+collect() {  # root: reports + logs in one tgz, each run's newest checkpoint as its own file
+  local root=$1
+  tar -C "$root" -czf "$out/$phase.tgz" --exclude='*.pt' . 2>/dev/null || true
+  for run_dir in $(find "$root" -name 'model_*.pt' -printf '%h\n' | sort -u); do
+    local last; last=$(ls "$run_dir"/model_*.pt | sort -V | tail -1)
+    local name; name=$(realpath --relative-to="$root" "$run_dir" | tr '/' '_')
+    cp "$last" "$out/${name}_$(basename "$last")"
+  done
+}
+case "$phase" in
+  contact-guided)
+    root=runs/gpu/contact-guided
+    run python -m newton_stairs reproduce contact-guided --root "$root" --seeds 0 --num-envs "${NUM_ENVS:-4096}" \
+      --teacher-iterations "$1" --iterations "$2" --episodes "${3:-1000}" --device "${DEVICE:-cuda:0}" \
+      --save-interval 100
+    collect "$root" ;;
+  prior-knowledge)
+    root=runs/gpu/prior-knowledge
+    run python -m newton_stairs reproduce prior-knowledge --root "$root" --num-envs "${NUM_ENVS:-4096}" \
+      --iterations "$1" --episodes "${2:-200}" --device "${DEVICE:-cuda:0}" --save-interval 100
+    collect "$root" ;;
+  bench)
+    # warm start: process start to the end of the first training iteration (kernel cache already warm)
+    start=$(date +%s.%N)
+    run python -m newton_stairs train --num-envs 4096 --max-iterations 1 --device cuda:0 --run-dir /tmp/warm_start
+    echo "warm start to first iteration: $(echo "$(date +%s.%N) - $start" | bc) s" >> "$log"
+    # gated-ppo-bc needs a teacher whose observations match the scan-equipped student: a 1-iteration one
+    # (its weights do not change the speed)
+    run python -c "
+import dataclasses; from pathlib import Path
+from newton_stairs.config import TASKS; from newton_stairs.runner import TrainCfg, train
+env = TASKS['wheeled-stairs-teacher']()
+env = dataclasses.replace(env, num_envs=1024, obs=dataclasses.replace(env.obs, height_scan_px=0.75))
+train(TrainCfg(algo='teacher', num_envs=1024, max_iterations=1, device='cuda:0', run_dir=Path('/tmp/bench_teacher')),
+      env_cfg=env)"
+    teacher=$(ls /tmp/bench_teacher/model_*.pt 2>/dev/null | sort -V | tail -1)
+    run python tools/bench.py --device cuda:0 --worlds 1024 4096 8192 16384 --height-scan-px 0.75 \
+      ${teacher:+--teacher-checkpoint "$teacher"} --json "$out/bench_gpu.json" ;;
+  *) echo "unknown phase $phase" >&2; exit 2 ;;
+esac
+ls -la "$out" >> "$log"
