@@ -1,0 +1,59 @@
+"""The README's main job on a shipped-policy folder: tools/ship_policy.py packs a run, ``newton-stairs demo``
+evaluates it on CPU and writes the table, the report files and a USD animation."""
+
+import importlib.util
+import json
+import sys
+
+import pytest
+
+from newton_stairs.cli import main
+from newton_stairs.config import REPO_ROOT
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def shipped(tmp_path_factory):
+    from newton_stairs.config import AlgoCfg
+    from newton_stairs.runner import TrainCfg, train
+
+    tmp = tmp_path_factory.mktemp("ship")
+    run = tmp / "run"
+    algo = AlgoCfg(hidden_dims=(16,), num_steps_per_env=4, num_mini_batches=1, num_learning_epochs=1)
+    train(TrainCfg(num_envs=2, max_iterations=2, device="cpu", run_dir=run, algo_cfg=algo), progress=lambda _: None)
+    # an eval report of the run, as the campaign writes it
+    report = tmp / "eval"
+    argv = ["eval", "--checkpoint", str(run / "model_1.pt"), "--riser-heights", "0.05", "--episodes", "1"]
+    assert main([*argv, "--episode-length-s", "0.2", "--device", "cpu", "--out", str(report)]) == 0
+    spec = importlib.util.spec_from_file_location("ship_policy", REPO_ROOT / "tools" / "ship_policy.py")
+    ship = importlib.util.module_from_spec(spec)
+    sys.modules["ship_policy"] = ship
+    spec.loader.exec_module(ship)
+    args = ship.Args(run=run, name="tiny", eval=report / "eval.json", card="cpu", commit="abc1234", root=tmp / "p")
+    ship.main(args)
+    return tmp / "p" / "tiny"
+
+
+def test_ship_policy_writes_policy_config_and_card(shipped):
+    assert {p.name for p in shipped.iterdir()} == {"policy.pt", "config.json", "card.md"}
+    card = (shipped / "card.md").read_text()
+    assert "iterations: 2 x 2 envs x 4 steps = 16 env-steps" in card
+    assert "commit: `abc1234`; card: cpu" in card
+    assert "| 0.05 | 1 |" in card  # the eval row of this run
+
+
+def test_demo_evaluates_a_shipped_policy_and_writes_usd(shipped, tmp_path, capsys):
+    out = tmp_path / "demo"
+    argv = ["demo", "--policy", str(shipped / "policy.pt"), "--riser-heights", "0.05", "0.10", "--episodes", "1"]
+    assert main([*argv, "--episode-length-s", "0.3", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "| policy | 5 cm | 10 cm |" in printed and "| tiny |" in printed
+    assert {p.name for p in out.iterdir()} == {"eval.json", "eval.md", "eval.png", "episode.usda"}
+    result = json.loads((out / "eval.json").read_text())["results"][0]
+    assert result["method"] == "ppo" and [h["trials"] for h in result["heights"]] == [1, 1]
+    from pxr import Usd
+
+    stage = Usd.Stage.Open(str(out / "episode.usda"))
+    assert stage.GetEndTimeCode() >= 1 and stage.GetTimeCodesPerSecond() == 50  # one frame per control step
+    assert "USD animation:" in printed
