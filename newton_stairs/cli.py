@@ -86,6 +86,9 @@ def demo(
 
 DEFAULT_ALGO = AlgoCfg()
 
+_ARGV: list[str] = []
+"""This invocation's arguments (``train --distributed`` relaunches them under torchrun)."""
+
 PRESETS = {
     "gpu": {"num_envs": 4096, "max_iterations": 1500},
     "cpu-smoke": {"num_envs": 8, "max_iterations": 2},
@@ -106,8 +109,15 @@ def train_cmd(
     run_dir: Path | None = None,
     save_interval: int = 100,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
+    distributed: bool = False,
+    nproc_per_node: int | None = None,
 ) -> int:
     """Trains a policy with rsl-rl (PPO, the wheels-held teacher, uniform or contact-gated PPO-BC).
+
+    Multi-GPU: --distributed relaunches this command under torchrun with one process per GPU (or run it
+    under ``torchrun --nproc-per-node N -m newton_stairs train ...`` yourself): each process simulates
+    --num-envs worlds on cuda:<LOCAL_RANK> with its own seed, gradients are all-reduced (NCCL; gloo on
+    CPU), and only rank 0 logs and saves.
 
     Args:
         task: Task to train (the teacher algo trains wheeled-stairs-teacher).
@@ -120,8 +130,13 @@ def train_cmd(
         teacher_checkpoint: Frozen teacher checkpoint (model_<it>.pt of a teacher run) for ppo-bc / gated-ppo-bc.
         run_dir: Run folder; default runs/<task>/<algo>/seed<seed>. A folder with checkpoints is resumed.
         save_interval: Iterations between checkpoints.
+        distributed: Relaunch under torchrun (one process per GPU, or --nproc-per-node).
+        nproc_per_node: Processes of --distributed; default: the visible GPUs.
     """
-    from newton_stairs.runner import TrainCfg, train
+    from newton_stairs.runner import TrainCfg, distributed_context, train
+
+    if distributed and distributed_context() is None:
+        return _torchrun(nproc_per_node)
 
     sizes = PRESETS[preset] | {
         k: v for k, v in {"num_envs": num_envs, "max_iterations": max_iterations}.items() if v is not None
@@ -140,6 +155,21 @@ def train_cmd(
     run = train(cfg)
     print(f"run folder: {run}")
     return 0
+
+
+def _torchrun(nproc_per_node: int | None) -> int:
+    """Re-runs this ``train`` command line (without --distributed) under torch.distributed.run on one node."""
+    import os
+    import subprocess
+
+    import torch
+
+    count = nproc_per_node if nproc_per_node is not None else torch.cuda.device_count()
+    check(count >= 1, "nproc_per_node", "is needed: no GPU is visible (e.g. --nproc-per-node 2 --device cpu)")
+    args = [a for a in _ARGV if a != "--distributed"]
+    launch = [sys.executable, "-m", "torch.distributed.run", "--standalone", f"--nproc-per-node={count}"]
+    env = {"NCCL_NVLS_ENABLE": "0"} | dict(os.environ)  # NVLink multicast off unless the user sets it
+    return subprocess.run([*launch, "-m", "newton_stairs", *args], env=env).returncode
 
 
 @app.command(name="export")
@@ -537,6 +567,7 @@ def main(argv: list[str] | None = None) -> int:
     import warp as wp
 
     wp.config.log_level = wp.LOG_WARNING  # no banner or compile log on stdout: the output is the report
+    _ARGV[:] = list(sys.argv[1:] if argv is None else argv)
     try:
         code = app.cli(prog="newton-stairs", args=argv)
     except ConfigError as err:

@@ -70,12 +70,33 @@ class TrainCfg:
         return REPO_ROOT / "runs" / self.env_task / self.algo / f"seed{self.seed}"
 
 
+@dataclasses.dataclass(frozen=True)
+class Distributed:
+    """This process's place in a torchrun launch (torch.distributed's environment variables)."""
+
+    rank: int
+    local_rank: int
+    world_size: int
+
+
+def distributed_context() -> Distributed | None:
+    """The torchrun launch this process belongs to (WORLD_SIZE > 1), else None. rsl-rl's runner reads the
+    same variables: it broadcasts rank 0's parameters, all-reduces the gradients, and only rank 0 logs and
+    saves."""
+    world_size = int(os.getenv("WORLD_SIZE", "1"))
+    if world_size <= 1:
+        return None
+    return Distributed(int(os.getenv("RANK", "0")), int(os.getenv("LOCAL_RANK", "0")), world_size)
+
+
 def resolve_device(device: str) -> str:
+    """ "auto": cuda:<local rank> under torchrun (cuda:0 alone) when a GPU is present, else cpu."""
     if device != "auto":
         return device
     import warp as wp
 
-    return "cuda:0" if wp.is_cuda_available() else "cpu"
+    dist = distributed_context()
+    return f"cuda:{dist.local_rank if dist else 0}" if wp.is_cuda_available() else "cpu"
 
 
 def env_cfg_for(cfg: TrainCfg) -> EnvCfg:
@@ -147,6 +168,22 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
     from rsl_rl.runners import OnPolicyRunner
 
     class AtomicRunner(OnPolicyRunner):
+        def _configure_multi_gpu(self) -> None:
+            dist = distributed_context()
+            if dist is None or self.device.startswith("cuda"):
+                super()._configure_multi_gpu()  # rsl-rl's own: NCCL, one GPU per local rank
+                return
+            # CPU processes (the CI test of this path): rsl-rl's configuration with the gloo backend
+            self.gpu_world_size, self.is_distributed = dist.world_size, True
+            self.gpu_local_rank, self.gpu_global_rank = dist.local_rank, dist.rank
+            self.cfg["multi_gpu"] = {
+                "global_rank": dist.rank,
+                "local_rank": dist.local_rank,
+                "world_size": dist.world_size,
+            }
+            if not torch.distributed.is_initialized():
+                torch.distributed.init_process_group(backend="gloo", rank=dist.rank, world_size=dist.world_size)
+
         def save(self, path: str, infos: dict | None = None) -> None:
             saved = self.alg.save()
             saved["iter"] = self.current_learning_iteration
@@ -169,11 +206,23 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
     from newton_stairs.algorithms.ppo_bc import TeacherCheckpointError
     from newton_stairs.env import StairsEnv
 
+    dist = distributed_context()
     device = resolve_device(cfg.device)
+    check(
+        dist is None or device in ("cpu", f"cuda:{dist.local_rank}"),
+        "device",
+        f"under torchrun rank {dist.rank if dist else 0} needs cuda:<LOCAL_RANK> or cpu (or auto), got {device}",
+    )
+    lead = dist is None or dist.rank == 0  # only rank 0 writes the run folder (rsl-rl: logs and checkpoints)
     run_dir = cfg.resolved_run_dir
-    run_dir.mkdir(parents=True, exist_ok=True)
-    torch.manual_seed(cfg.seed)
+    if lead:
+        run_dir.mkdir(parents=True, exist_ok=True)
     env_cfg = env_cfg_for(cfg) if env_cfg is None else env_cfg
+    if dist is not None:
+        # each process simulates its own num_envs worlds with its own seed; rank 0's initial weights are
+        # broadcast by rsl-rl, so the torch seed only changes the sampled actions
+        env_cfg = dataclasses.replace(env_cfg, seed=env_cfg.seed + 1000 * dist.rank)
+    torch.manual_seed(cfg.seed + (0 if dist is None else 1000 * dist.rank))
     env = StairsEnv(env_cfg, device)
     try:
         runner = make_runner(cfg, env, run_dir, device)
@@ -186,10 +235,15 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         # a checkpoint stores the index of its last finished iteration: continue with the next one
         runner.current_learning_iteration += 1
         progress(f"resumed {resume}: continuing at iteration {runner.current_learning_iteration}")
-    (run_dir / "config.json").write_text(json.dumps(_jsonable({"train": cfg, "env": env_cfg}), indent=2) + "\n")
+    if lead:  # rank 0's env config (its seed offset is 0)
+        (run_dir / "config.json").write_text(json.dumps(_jsonable({"train": cfg, "env": env_cfg}), indent=2) + "\n")
     remaining = cfg.max_iterations - runner.current_learning_iteration
     if remaining > 0:
         runner.learn(num_learning_iterations=remaining, init_at_random_ep_len=resume is None)
+    if dist is not None:
+        # a checksum of the actor's weights per rank: equal on every rank when the gradients were all-reduced
+        total = sum(float(p.detach().double().sum()) for p in runner.alg.get_policy().parameters())
+        progress(f"rank {dist.rank}/{dist.world_size}: actor parameter sum {total:.10e}")
     return run_dir
 
 
