@@ -223,7 +223,7 @@ def _mem(device) -> tuple[float | None, float | None]:
     import warp as wp
 
     gib = 1024**3
-    torch_peak = torch.cuda.max_memory_allocated(device.ordinal) / gib
+    torch_peak = torch.cuda.max_memory_allocated(torch.device("cuda", device.ordinal)) / gib
     warp_peak = wp.get_mempool_used_mem_high(device) / gib if wp.is_mempool_enabled(device) else None
     return round(torch_peak, 2), None if warp_peak is None else round(warp_peak, 2)
 
@@ -245,7 +245,8 @@ def main(args: Args) -> dict:
         algos = ["ppo"] + (["gated-ppo-bc"] if args.teacher_checkpoint is not None and task == "wheeled-stairs" else [])
         for n in args.worlds:
             if device.is_cuda:
-                torch.cuda.reset_peak_memory_stats(device.ordinal)
+                torch.zeros(1, device=f"cuda:{device.ordinal}")  # torch's CUDA state exists before the reset
+                torch.cuda.reset_peak_memory_stats(torch.device("cuda", device.ordinal))
             t0 = time.perf_counter()
             env = StairsEnv(_env_cfg(task, n, args), str(device))
             build = time.perf_counter() - t0
