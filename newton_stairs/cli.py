@@ -41,7 +41,7 @@ def demo(
     policy: str = "wheeled-gated-ppo-bc",
     riser_heights: tuple[float, ...] | None = None,
     episodes: int = 8,
-    episode_length_s: float = 10.0,
+    episode_length_s: float = 20.0,
     out: Path = REPO_ROOT / "runs" / "demo",
     usd: bool = True,
     device: str = "cpu",
@@ -58,7 +58,7 @@ def demo(
             its run's config.json beside it.
         riser_heights: Riser heights [m]; default: the policy's task (5/10/15 cm wheeled, 10/16/20 cm biped).
         episodes: Episodes per height.
-        episode_length_s: Episode length [s].
+        episode_length_s: Episode length [s] (the tasks' 20 s: the shipped policies take ~15 s to climb).
         out: Folder of eval.json, eval.md, eval.png and episode.usda.
         usd: Write the USD animation (episode.usda, Newton's USD viewer).
         device: Warp / torch device ("cpu", "cuda:0").

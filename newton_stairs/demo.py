@@ -183,7 +183,7 @@ def run_policy_demo(
     policy: str = DEFAULT_POLICY,
     riser_heights: tuple[float, ...] | None = None,
     episodes: int = 8,
-    episode_length_s: float | None = 10.0,
+    episode_length_s: float | None = 20.0,
     out: Path = REPO_ROOT / "runs" / "demo",
     usd: bool = True,
     usd_riser_height: float | None = None,

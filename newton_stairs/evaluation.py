@@ -29,7 +29,9 @@ here (this is not the training loop).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 import json
 import math
 import statistics
@@ -298,7 +300,9 @@ def checkpoint_spec(path: Path, name: str | None = None, task: str | None = None
     algo = json.loads((run / "config.json").read_text())["train"]["algo"]
     default = f"{algo}/{run.name}" + ("" if torchscript else f"/{path.stem}")
     # the run's own env config (e.g. its height-scan length), so the policy sees the observations it trained on
-    return PolicySpec(name or default, env_cfg, checkpoint=path, method=algo)
+    # seeds of one method share algo and scan: biped runs of different P_x are different methods
+    method = algo if env_cfg.task != "biped-stairs" else f"{algo} P_x={env_cfg.obs.height_scan_px:g}"
+    return PolicySpec(name or default, env_cfg, checkpoint=path, method=method)
 
 
 def load_policy(path: Path, env) -> Callable:
@@ -317,7 +321,8 @@ def load_policy(path: Path, env) -> Callable:
     if train_cfg.algo in ("ppo-bc", "gated-ppo-bc"):
         # the student's actor is a plain rsl-rl actor: rebuilding it needs no teacher
         train_cfg = dataclasses.replace(train_cfg, algo="ppo", teacher_checkpoint=None)
-    runner = make_runner(train_cfg, env, None, env.device)
+    with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints both models on construction
+        runner = make_runner(train_cfg, env, None, env.device)
     runner.load(str(path), load_cfg={"actor": True}, map_location=env.device)
     return runner.get_inference_policy(env.device)
 

@@ -45,8 +45,7 @@ class Args:
 def eval_rows(report: Path, checkpoint: Path) -> list[str]:
     """Markdown rows of the report's results whose checkpoint is this run's (same run folder and file)."""
     results = json.loads(Path(report).read_text())["results"]
-    suffix = Path(*checkpoint.parts[-3:])
-    mine = [r for r in results if r.get("checkpoint") and Path(r["checkpoint"]).as_posix().endswith(suffix.as_posix())]
+    mine = [r for r in results if r.get("checkpoint") and Path(r["checkpoint"]).parts[-3:] == checkpoint.parts[-3:]]
     if not mine:
         raise SystemExit(f"error: --eval {report} has no result for {checkpoint}")
     r = mine[0]
@@ -101,7 +100,12 @@ def main(args: Args) -> None:
         f"- command: `{args.command}`",
         f"- commit: `{args.commit}`; card: {args.card}",
         f"- iterations: {iteration + 1} x {train_cfg.num_envs} envs x {train_cfg.algo_cfg.num_steps_per_env} steps "
-        f"= {steps:,} env-steps" + (f"; wall time {args.wall_time_s:.0f} s" if args.wall_time_s is not None else ""),
+        f"= {steps:,} env-steps"
+        + (
+            f"; wall time {args.wall_time_s:.0f} s (its pipeline stage: env build + training)"
+            if args.wall_time_s is not None
+            else ""
+        ),
         f"- source checkpoint: `{Path(*Path(checkpoint).parts[-3:])}`",
         "",
         "## Evaluation",

@@ -18,6 +18,8 @@ import tyro
 PLOTS = (
     ("Train/mean_reward", "mean episode return"),
     ("Train/mean_episode_length", "mean episode length [steps]"),
+    ("/episode/success", "stair success (training episodes)"),
+    ("/terrain/riser_height", "curriculum riser height [m] (mean)"),
     ("Perf/total_fps", "env-steps/s (collection + update)"),
     ("Loss/bc", "L_bc (students)"),
 )
@@ -42,8 +44,14 @@ def read_run(run: Path) -> dict[str, list[tuple[int, float]]]:
     return {tag: [(e.step, e.value) for e in acc.Scalars(tag)] for tag in acc.Tags()["scalars"]}
 
 
+def run_label(run: Path, runs: tuple[Path, ...]) -> str:
+    """The run folder's name, or parent/name where several runs share a name (<algo>/seed0)."""
+    clash = sum(r.name == run.name for r in runs) > 1
+    return f"{run.parent.name}/{run.name}" if clash else run.name
+
+
 def main(args: Args) -> None:
-    data = {run.name: read_run(run) for run in args.runs}
+    data = {run_label(run, args.runs): read_run(run) for run in args.runs}
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".json").write_text(json.dumps(data, indent=1) + "\n")
     import matplotlib

@@ -57,3 +57,25 @@ def test_demo_evaluates_a_shipped_policy_and_writes_usd(shipped, tmp_path, capsy
     stage = Usd.Stage.Open(str(out / "episode.usda"))
     assert stage.GetEndTimeCode() >= 1 and stage.GetTimeCodesPerSecond() == 50  # one frame per control step
     assert "USD animation:" in printed
+
+
+def test_every_shipped_policy_has_its_files():
+    from newton_stairs.demo import shipped_policies
+
+    names = shipped_policies()
+    assert "wheeled-gated-ppo-bc" in names  # the demo's default
+    for name in names:
+        folder = REPO_ROOT / "policies" / name
+        assert (folder / "card.md").is_file() and (folder / "policy.pt").stat().st_size < 5_000_000
+
+
+def test_demo_default_policy_on_two_worlds(tmp_path, capsys):
+    # the README's main job, on the shipped default policy, sized down to 2 worlds
+    out = tmp_path / "demo"
+    argv = ["demo", "--riser-heights", "0.05", "0.10", "--episodes", "1", "--episode-length-s", "0.5"]
+    assert main([*argv, "--out", str(out), "--no-usd"]) == 0
+    printed = capsys.readouterr().out
+    assert "| wheeled-gated-ppo-bc |" in printed
+    result = json.loads((out / "eval.json").read_text())["results"][0]
+    assert result["method"] == "gated-ppo-bc" and result["settings"]["num_envs"] == 2
+    assert not (out / "episode.usda").exists()
