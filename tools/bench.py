@@ -61,6 +61,14 @@ class Args:
     """Override the policy's height-scan P_x [m] (e.g. 1.25; the wheeled task has none by default)."""
     teacher_checkpoint: Path | None = None
     """Adds a gated-ppo-bc training row (wheeled-stairs only)."""
+    ls_iterations: int | None = None
+    """Override SimCfg.ls_iterations (MuJoCo line-search iterations; the task's default 10)."""
+    nconmax: int | None = None
+    """Override SimCfg.nconmax (MuJoCo contacts per world; default: Newton / MuJoCo-Warp size it)."""
+    njmax: int | None = None
+    """Override SimCfg.njmax (constraint rows per world)."""
+    multiccd: bool | None = None
+    """Override SimCfg.enable_multiccd (default on: two contact points per wheel-box pair)."""
     cold: bool = False
     """Also time cold (empty kernel cache) and warm start to the first iteration, in subprocesses."""
     tiny: bool = False
@@ -70,6 +78,9 @@ class Args:
 
 
 def _commit() -> str:
+    """NEWTON_STAIRS_COMMIT when set (the GPU machine's copy of the tree has a stale .git), else git's HEAD."""
+    if os.getenv("NEWTON_STAIRS_COMMIT"):
+        return os.environ["NEWTON_STAIRS_COMMIT"]
     try:
         return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     except OSError:
@@ -103,7 +114,14 @@ def _env_cfg(task: str, n: int, args: Args):
     cfg = dataclasses.replace(TASKS[task](), num_envs=n)
     if args.height_scan_px is not None:
         cfg = dataclasses.replace(cfg, obs=dataclasses.replace(cfg.obs, height_scan_px=args.height_scan_px))
-    return cfg
+    return dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, **_sim_overrides(args)))
+
+
+def _sim_overrides(args: Args) -> dict:
+    """The solver levers set on the command line, as SimCfg fields."""
+    given = {"ls_iterations": args.ls_iterations, "nconmax": args.nconmax, "njmax": args.njmax}
+    given["enable_multiccd"] = args.multiccd
+    return {k: v for k, v in given.items() if v is not None}
 
 
 def _algo_cfg(args: Args) -> AlgoCfg:
@@ -289,6 +307,9 @@ def main(args: Args) -> dict:
         "num_steps_per_env": a.num_steps_per_env,
         "hidden_dims": list(a.hidden_dims),
         "height_scan_px": args.height_scan_px,
+        "sim_overrides": _sim_overrides(args),
+        "num_mini_batches": a.num_mini_batches,
+        "num_learning_epochs": a.num_learning_epochs,
     }
     print(
         f"\ndevice {device} ({name}), commit {meta['commit']}, worlds {meta['worlds']}, {args.steps} timed steps, "

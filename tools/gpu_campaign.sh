@@ -7,6 +7,7 @@
 #   bash tools/gpu_campaign.sh contact-guided TEACHER_ITERS STUDENT_ITERS [EPISODES]
 #   bash tools/gpu_campaign.sh prior-knowledge ITERS [EPISODES]
 #   bash tools/gpu_campaign.sh bench                      # tools/bench.py at 1024-16384 worlds (issue 7)
+#   bash tools/gpu_campaign.sh levers                     # one bench.py row per speed lever, 4096 worlds
 #
 # GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; DEVICE and NUM_ENVS (cuda:0, 4096) allow a CPU
 # smoke run. Re-running a phase on the same tree resumes it (the pipelines skip finished stages), which is
@@ -18,7 +19,9 @@ out=${OUT:-/tmp/out}
 mkdir -p "$out"
 deadline=$(( $(date +%s) + ${GPU_CAMPAIGN_SECONDS:-560} ))
 left() { echo $(( deadline - $(date +%s) )); }
-{ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader; git rev-parse --short HEAD; } \
+# the device's copy of the tree has a stale .git: pass NEWTON_STAIRS_COMMIT=<commit> from the machine that sent it
+{ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
+  echo "${NEWTON_STAIRS_COMMIT:-$(git rev-parse --short HEAD) (git HEAD of the copy, may be stale)}"; } \
   > "$out/gpu.txt" 2>/dev/null
 log="$out/$phase.log"
 run() {  # bounded command, 25 s kept back for collecting the results
@@ -66,6 +69,15 @@ train(TrainCfg(algo='teacher', num_envs=1024, max_iterations=1, device='cuda:0',
     teacher=$(ls /tmp/bench_teacher/model_*.pt 2>/dev/null | sort -V | tail -1)
     run python tools/bench.py --device cuda:0 --worlds 1024 4096 8192 16384 --height-scan-px 0.75 \
       ${teacher:+--teacher-checkpoint "$teacher"} --json "$out/bench_gpu.json" ;;
+  levers)
+    # issue 7's levers, each one bench.py row at 4096 worlds against the baseline in the same call
+    common=(--device cuda:0 --worlds 4096 --height-scan-px 0.75 --iterations 5 --steps 200)
+    run python tools/bench.py "${common[@]}" --json "$out/lever_baseline.json"
+    run python tools/bench.py "${common[@]}" --ls-iterations 20 --json "$out/lever_ls20.json"
+    run python tools/bench.py "${common[@]}" --multiccd False --json "$out/lever_no_multiccd.json"
+    run python tools/bench.py "${common[@]}" --algo-cfg.num-mini-batches 2 --json "$out/lever_minibatch2.json"
+    run python tools/bench.py "${common[@]}" --algo-cfg.num-learning-epochs 3 --json "$out/lever_epochs3.json"
+    run python tools/bench.py "${common[@]}" --nconmax 16 --njmax 96 --json "$out/lever_ncon16.json" ;;
   *) echo "unknown phase $phase" >&2; exit 2 ;;
 esac
 ls -la "$out" >> "$log"
