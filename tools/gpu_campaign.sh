@@ -9,8 +9,9 @@
 #   bash tools/gpu_campaign.sh bench                      # tools/bench.py at 1024-16384 worlds (issue 7)
 #   bash tools/gpu_campaign.sh levers                     # one bench.py row per speed lever, 4096 worlds
 #
-# GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; DEVICE and NUM_ENVS (cuda:0, 4096) allow a CPU
-# smoke run. Re-running a phase on the same tree resumes it (the pipelines skip finished stages), which is
+# GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; SEED_TEACHER (contact-guided) continues a
+# committed teacher checkpoint; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and
+# NUM_ENVS (cuda:0, 4096) allow a CPU smoke run. Re-running a phase on the same tree resumes it (the pipelines skip finished stages), which is
 # how a campaign continues over several calls.
 set -u
 export PYTHONUNBUFFERED=1
@@ -42,7 +43,12 @@ collect() {  # root: reports + logs in one tgz, each run's newest checkpoint as 
 }
 case "$phase" in
   contact-guided)
-    root=runs/gpu/contact-guided
+    root=${ROOT:-runs/gpu/contact-guided}
+    # SEED_TEACHER=results/<campaign>/checkpoints/teacher_model_<it>.pt continues a committed teacher (the
+    # teacher stage resumes from it up to TEACHER_ITERS) instead of training one from scratch
+    if [ -n "${SEED_TEACHER:-}" ] && ! ls "$root"/teacher/model_*.pt > /dev/null 2>&1; then
+      mkdir -p "$root/teacher" && cp "$SEED_TEACHER" "$root/teacher/$(basename "$SEED_TEACHER" | sed 's/^teacher_//')"
+    fi
     run python -m newton_stairs reproduce contact-guided --root "$root" --seeds 0 --num-envs "${NUM_ENVS:-4096}" \
       --teacher-iterations "$1" --iterations "$2" --episodes "${3:-1000}" --device "${DEVICE:-cuda:0}" \
       --save-interval 100
