@@ -11,8 +11,9 @@
 #
 # GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; SEED_TEACHER (contact-guided) continues a
 # committed teacher checkpoint; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and
-# NUM_ENVS (cuda:0, 4096) allow a CPU smoke run. Re-running a phase on the same tree resumes it (the pipelines skip finished stages), which is
-# how a campaign continues over several calls.
+# NUM_ENVS (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS and BENCH_EXTRA allow a CPU smoke run. Re-running
+# a phase on the same tree resumes it (the pipelines skip finished stages), which is how a campaign
+# continues over several calls.
 set -u
 export PYTHONUNBUFFERED=1
 phase=$1; shift
@@ -59,25 +60,33 @@ case "$phase" in
       --iterations "$1" --episodes "${2:-200}" --device "${DEVICE:-cuda:0}" --save-interval 100
     collect "$root" ;;
   bench)
+    dev=${DEVICE:-cuda:0}
+    # BENCH_WORLDS / BENCH_EXTRA (e.g. "4" / "--tiny --steps 5 --iterations 1") size a CPU smoke run
+    read -r -a worlds <<< "${BENCH_WORLDS:-1024 4096 8192 16384}"
+    read -r -a extra <<< "${BENCH_EXTRA:-}"
     # warm start: process start to the end of the first training iteration (kernel cache already warm)
+    rm -rf /tmp/warm_start
     start=$(date +%s.%N)
-    run python -m newton_stairs train --num-envs 4096 --max-iterations 1 --device cuda:0 --run-dir /tmp/warm_start
-    echo "warm start to first iteration: $(echo "$(date +%s.%N) - $start" | bc) s" >> "$log"
+    run python -m newton_stairs train --num-envs "${worlds[0]}" --max-iterations 1 --device "$dev" \
+      --run-dir /tmp/warm_start
+    python -c "print(f'warm start to first iteration: {$(date +%s.%N) - $start:.1f} s')" >> "$log"
     # gated-ppo-bc needs a teacher whose observations match the scan-equipped student: a 1-iteration one
     # (its weights do not change the speed)
+    rm -rf /tmp/bench_teacher
     run python -c "
 import dataclasses; from pathlib import Path
 from newton_stairs.config import TASKS; from newton_stairs.runner import TrainCfg, train
 env = TASKS['wheeled-stairs-teacher']()
-env = dataclasses.replace(env, num_envs=1024, obs=dataclasses.replace(env.obs, height_scan_px=0.75))
-train(TrainCfg(algo='teacher', num_envs=1024, max_iterations=1, device='cuda:0', run_dir=Path('/tmp/bench_teacher')),
-      env_cfg=env)"
+env = dataclasses.replace(env, num_envs=${worlds[0]}, obs=dataclasses.replace(env.obs, height_scan_px=0.75))
+train(TrainCfg(algo='teacher', num_envs=${worlds[0]}, max_iterations=1, device='$dev',
+               run_dir=Path('/tmp/bench_teacher')), env_cfg=env)"
     teacher=$(ls /tmp/bench_teacher/model_*.pt 2>/dev/null | sort -V | tail -1)
-    run python tools/bench.py --device cuda:0 --worlds 1024 4096 8192 16384 --height-scan-px 0.75 \
+    run python tools/bench.py --device "$dev" --worlds "${worlds[@]}" --height-scan-px 0.75 "${extra[@]}" \
       ${teacher:+--teacher-checkpoint "$teacher"} --json "$out/bench_gpu.json" ;;
   levers)
     # issue 7's levers, each one bench.py row at 4096 worlds against the baseline in the same call
-    common=(--device cuda:0 --worlds 4096 --height-scan-px 0.75 --iterations 5 --steps 200)
+    read -r -a extra <<< "${BENCH_EXTRA:---iterations 5 --steps 200}"
+    common=(--device "${DEVICE:-cuda:0}" --worlds "${LEVER_WORLDS:-4096}" --height-scan-px 0.75 "${extra[@]}")
     run python tools/bench.py "${common[@]}" --json "$out/lever_baseline.json"
     run python tools/bench.py "${common[@]}" --ls-iterations 20 --json "$out/lever_ls20.json"
     run python tools/bench.py "${common[@]}" --multiccd False --json "$out/lever_no_multiccd.json"
