@@ -414,13 +414,19 @@ def write_sweep_report(rows: Sequence[dict], out_dir: Path) -> list[Path]:
     ax.set_title(f"(a) Max single step (>= {100 * rows[0]['threshold']:g} % success)")
     ax.legend(fontsize="small")
     heights = sorted({c["riser_height"] for r in rows if r.get("cot") for c in r["cot"]})
+    measured = False
     for k, h in enumerate(heights):
         values = []
         for r in rows:
             match = [c for c in (r.get("cot") or []) if c["riser_height"] == h]
             value = match[0]["cost_of_transport"] if match else None
             values.append(math.nan if value is None else value)
+        measured = measured or any(math.isfinite(v) for v in values)
         ax_cot.plot(px, values, "o-", color=f"C{k}", label=f"{100 * h:g} cm")
+    if not measured:  # eq. 10 needs a climb: say so instead of an empty frame
+        note = "no climbing episode:\nCOT undefined"
+        ax_cot.text(0.5, 0.5, note, ha="center", va="center", transform=ax_cot.transAxes)
+        ax_cot.set_xlim(min(px) - 0.1, max(px) + 0.1)
     ax_cot.set_xlabel("height scan length P_x [m]")
     ax_cot.set_ylabel("COT (eq. 10)")
     ax_cot.set_title("(b) Cost of transport, climbing episodes (median)")
