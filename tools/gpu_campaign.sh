@@ -8,6 +8,7 @@
 #   bash tools/gpu_campaign.sh prior-knowledge ITERS [EPISODES]
 #   bash tools/gpu_campaign.sh bench                      # tools/bench.py at 1024-16384 worlds (issue 7)
 #   bash tools/gpu_campaign.sh levers                     # one bench.py row per speed lever, 4096 worlds
+#   bash tools/gpu_campaign.sh multi-gpu [ITERS]          # 1/2/4/8-GPU runs + tools/scaling_report.py
 #
 # GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; SEED_TEACHER (contact-guided) continues a
 # committed teacher checkpoint; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and
@@ -93,6 +94,19 @@ train(TrainCfg(algo='teacher', num_envs=${worlds[0]}, max_iterations=1, device='
     run python tools/bench.py "${common[@]}" --algo-cfg.num-mini-batches 2 --json "$out/lever_minibatch2.json"
     run python tools/bench.py "${common[@]}" --algo-cfg.num-learning-epochs 3 --json "$out/lever_epochs3.json"
     run python tools/bench.py "${common[@]}" --nconmax 16 --njmax 96 --json "$out/lever_ncon16.json" ;;
+  multi-gpu)
+    # issue 8: the same PPO run on 1, 2, 4, 8 GPUs (as many as the machine has), 4096 worlds per GPU, then
+    # throughput, scaling efficiency and return per wall-clock minute (tools/scaling_report.py)
+    count=$(nvidia-smi -L 2>/dev/null | wc -l)
+    runs=()
+    for g in 1 2 4 8; do
+      [ "$g" -le "${count:-0}" ] || break
+      run python -m newton_stairs train --distributed --nproc-per-node "$g" --num-envs "${NUM_ENVS:-4096}" \
+        --max-iterations "${1:-100}" --save-interval 100000 --run-dir "runs/gpu/scaling/gpus$g"
+      runs+=("runs/gpu/scaling/gpus$g")
+    done
+    run python tools/scaling_report.py "${runs[@]}" --out "$out/scaling"
+    collect runs/gpu/scaling ;;
   *) echo "unknown phase $phase" >&2; exit 2 ;;
 esac
 ls -la "$out" >> "$log"

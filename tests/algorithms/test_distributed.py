@@ -1,6 +1,7 @@
 """The multi-GPU training path on CPU: ``newton-stairs train --distributed`` under torchrun with 2 processes
 and the gloo backend (rsl-rl's runner: rank 0's weights broadcast, gradients all-reduced, rank 0 saves)."""
 
+import json
 import os
 import re
 import subprocess
@@ -8,6 +9,7 @@ import sys
 
 import pytest
 
+from newton_stairs.config import REPO_ROOT
 from newton_stairs.runner import distributed_context
 
 pytestmark = pytest.mark.slow
@@ -29,6 +31,21 @@ def test_two_cpu_processes_train_in_lockstep(tmp_path):
     assert len(list(run.glob("events.out.tfevents.*"))) == 1
     assert sorted(p.name for p in run.glob("model_*.pt")) == ["model_0.pt", "model_2.pt"]
     assert (run / "config.json").is_file()
+
+    # tools/scaling_report.py on this run and a one-process run of the same command
+    one = tmp_path / "gpus1"
+    start = argv.index("--distributed")
+    single = argv[:start] + argv[start + 3 :]  # without --distributed --nproc-per-node 2
+    single[single.index("--run-dir") + 1] = str(one)
+    assert subprocess.run(single, capture_output=True, text=True, timeout=900, env=env).returncode == 0
+    two = tmp_path / "gpus2"
+    run.rename(two)
+    report = tmp_path / "scaling"
+    tool = [sys.executable, str(REPO_ROOT / "tools" / "scaling_report.py"), str(one), str(two), "--out", str(report)]
+    assert subprocess.run(tool, capture_output=True, text=True, timeout=300).returncode == 0
+    rows = json.loads(report.with_suffix(".json").read_text())["rows"]
+    assert [r["gpus"] for r in rows] == [1, 2] and rows[0]["efficiency"] == 1.0
+    assert all(r["env_steps_per_s"] > 0 for r in rows) and report.with_suffix(".png").is_file()
 
 
 def test_context_reads_torchrun_variables(monkeypatch):
