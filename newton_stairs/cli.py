@@ -192,6 +192,40 @@ def export_cmd(run_dir: tyro.conf.Positional[Path], checkpoint: Path | None = No
 DEFAULT_EVAL = EvalCfg()
 
 
+@app.command(name="play")
+def play_cmd(
+    checkpoint: Path,
+    task: TaskName | None = None,
+    riser_height: float = 0.10,
+    seconds: float = 20.0,
+    out: Path = REPO_ROOT / "runs" / "play" / "episode.usda",
+    seed: int = 0,
+    device: str = "cpu",
+) -> int:
+    """Records one episode of a policy on stairs as a USD animation (Newton's USD viewer).
+
+    Args:
+        checkpoint: A run's model_<it>.pt, an exported or shipped policy.pt (beside its config.json), or a
+            TorchScript policy with --task.
+        task: The task of a TorchScript policy outside a run folder.
+        riser_height: Riser height of the staircase [m].
+        seconds: Episode length [s] (the recording stops earlier if the robot falls).
+        out: The USD file to write (.usda or .usd).
+        seed: Env seed (spawn noise and command).
+        device: Warp / torch device.
+    """
+    from newton_stairs.demo import record_usd
+    from newton_stairs.evaluation import checkpoint_spec
+
+    check(0.05 <= riser_height <= 0.50, "riser_height", f"must be in [0.05, 0.50] m, got {riser_height}")
+    check(seconds > 0, "seconds", f"must be > 0, got {seconds}")
+    check(Path(out).suffix in (".usda", ".usd"), "out", f"must end in .usda or .usd, got {out}")
+    episode = record_usd(checkpoint_spec(checkpoint, task=task), riser_height, out, seconds, seed, device)
+    ending = "climbed" if episode["climbed"] else "fell" if episode["fell"] else "did not climb"
+    print(f"wrote {episode['usd']}: {episode['frames']} frames at {episode['fps']} fps, {ending}")
+    return 0
+
+
 @app.command(name="eval")
 def eval_cmd(
     checkpoint: Annotated[tuple[Path, ...], tyro.conf.UseAppendAction],

@@ -79,3 +79,27 @@ def test_demo_default_policy_on_two_worlds(tmp_path, capsys):
     result = json.loads((out / "eval.json").read_text())["results"][0]
     assert result["method"] == "gated-ppo-bc" and result["settings"]["num_envs"] == 2
     assert not (out / "episode.usda").exists()
+
+
+def test_play_records_a_shipped_policy_as_usd(tmp_path, capsys):
+    out = tmp_path / "ep.usda"
+    policy = REPO_ROOT / "policies" / "biped-px0.75" / "policy.pt"
+    argv = ["play", "--checkpoint", str(policy), "--riser-height", "0.16", "--seconds", "0.3", "--out", str(out)]
+    assert main(argv) == 0
+    assert capsys.readouterr().out.startswith(f"wrote {out}: 15 frames at 50 fps")
+    from pxr import Usd
+
+    assert Usd.Stage.Open(str(out)).GetEndTimeCode() == 14
+
+
+@pytest.mark.parametrize(
+    ("flag", "value", "message"),
+    [
+        ("--riser-height", "0.6", "error: --riser-height must be in [0.05, 0.50] m, got 0.6"),
+        ("--out", "ep.txt", "error: --out must end in .usda or .usd, got ep.txt"),
+    ],
+)
+def test_play_bad_values_exit_2(flag, value, message, capsys):
+    policy = REPO_ROOT / "policies" / "wheeled-ppo" / "policy.pt"
+    assert main(["play", "--checkpoint", str(policy), flag, value]) == 2
+    assert capsys.readouterr().err.strip() == message
