@@ -4,10 +4,13 @@
 and gated-ppo-bc students (with the teacher's final checkpoint), then evaluates the students at the
 given riser heights into ``<root>/eval`` (eval.json, eval.md, eval.png).
 
-``newton-stairs sweep perception`` trains one biped-stairs policy per height-scan length P_x and bisects
-its largest single step (:func:`~newton_stairs.evaluation.max_step_height`) into ``<root>/report``
-(``px<P_x>.json`` per P_x, ``sweep.json`` and ``sweep.png``: max step height vs P_x, fig. 3 of the
-prior-knowledge seed).
+``newton-stairs sweep perception`` (all six P_x) and ``reproduce prior-knowledge`` (P_x 0 and 0.75 m) train
+one biped-stairs policy per height-scan length P_x, then measure into ``<root>/report`` its largest single
+step (``px<P_x>.json``: a grid of single steps in one pass, or a bisection with
+:func:`~newton_stairs.evaluation.max_step_height`), its cost of transport on stairs (``px<P_x>_cot.json``)
+and a joint trace through the walk-to-stairs transition (``px<P_x>_trace.json``), and write
+``sweep.json``, ``sweep.md``, ``sweep.png`` (figs. 3 and 6 of the prior-knowledge seed) and ``trace.png``
+(fig. 4).
 
 Skip / resume rules, per stage (each prints one status line with its wall time):
 
@@ -15,8 +18,9 @@ Skip / resume rules, per stage (each prints one status line with its wall time):
   (``skipped``); a run folder with an older checkpoint is continued by the runner's resume (``resumed``);
   an empty one is trained from scratch (``ran``);
 - the evaluation stage is finished when ``<root>/eval/eval.json`` lists exactly the checkpoints, heights
-  and episodes it would evaluate; a P_x measurement is finished when its ``px<P_x>.json`` names the same
-  checkpoint and search settings. Retraining a run further therefore re-runs what depends on it.
+  and episodes it would evaluate; a P_x measurement (max step, COT, trace) is finished when its JSON names
+  the same checkpoint and settings (:func:`cached_stage`). Retraining a run further therefore re-runs what
+  depends on it.
 
 ``--minutes`` is a wall budget for the whole invocation: a stage that would start after the budget is
 spent is not started (``deferred``), the command exits 3, and the next invocation continues from there. A
@@ -259,8 +263,14 @@ class SweepCfg:
         check(self.grid_step > 0, "grid_step", f"must be > 0, got {self.grid_step}")
         check(self.tolerance > 0, "tolerance", f"must be > 0, got {self.tolerance}")
         check(0 < self.threshold <= 1, "threshold", f"must be in (0, 1], got {self.threshold}")
-        for h in (*self.cot_heights, self.trace_height):
-            check(0.05 <= h <= 0.50, "cot_heights", f"each riser height must be in [0.05, 0.50] m, got {h}")
+        check(len(self.cot_heights) > 0, "cot_heights", "needs at least one riser height")
+        for h in self.cot_heights:
+            check(0.05 <= h <= 0.50, "cot_heights", f"each must be in [0.05, 0.50] m, got {h}")
+        check(
+            0.05 <= self.trace_height <= 0.50,
+            "trace_height",
+            f"must be in [0.05, 0.50] m, got {self.trace_height}",
+        )
         check(self.trace_seconds > 0, "trace_seconds", f"must be > 0, got {self.trace_seconds}")
 
     @property

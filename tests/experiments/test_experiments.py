@@ -125,6 +125,7 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
         (["reproduce", "contact-guided", "--iterations", "0"], "--iterations"),
         (["sweep", "perception", "--px", "2.0"], "--px"),
         (["sweep", "perception", "--cot-heights", "0.6"], "--cot-heights"),
+        (["reproduce", "prior-knowledge", "--trace-height", "0.01"], "--trace-height"),
         (["reproduce", "contact-guided", "--teacher-iterations", "0"], "--teacher-iterations"),
     ],
 )
