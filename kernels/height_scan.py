@@ -140,16 +140,15 @@ def yaw_heading(rotation: wp.quat) -> wp.vec2:
 
 @wp.func
 def scan_point(
-    base_pose: wp.transform,
-    offset: wp.vec3,
+    base_g: wp.vec3,
+    heading: wp.vec2,
     point_b: wp.vec2,
     heights: wp.array2d[float],
     grid_origin: wp.vec2,
     cell_size: float,
 ) -> float:
-    """base_z - terrain_z [m] at one pattern point (x_ext)."""
-    base_g = wp.transform_get_translation(base_pose) + offset
-    heading = yaw_heading(wp.transform_get_rotation(base_pose))
+    """base_z - terrain_z [m] at one pattern point (x_ext). base_g: base position in the grid frame [m];
+    heading: (cos, sin) of the base yaw (``yaw_heading``)."""
     x = base_g[0] + heading[0] * point_b[0] - heading[1] * point_b[1]
     y = base_g[1] + heading[1] * point_b[0] + heading[0] * point_b[1]
     return base_g[2] - grid_height(heights, grid_origin, cell_size, x, y)
@@ -179,7 +178,9 @@ def sample_height_scan_kernel(
     world, ray = wp.tid()
     if not world_is_active(mask, world):
         return
-    scan[world, ray] = scan_point(base_pose[world], grid_offset[world], pattern[ray], heights, grid_origin, cell_size)
+    base_g = wp.transform_get_translation(base_pose[world]) + grid_offset[world]
+    heading = yaw_heading(wp.transform_get_rotation(base_pose[world]))
+    scan[world, ray] = scan_point(base_g, heading, pattern[ray], heights, grid_origin, cell_size)
 
 
 @wp.kernel(enable_backward=False)
@@ -201,13 +202,10 @@ def sample_height_scan_per_world_kernel(
     world = wp.tid()
     if not world_is_active(mask, world):
         return
-    base_g = wp.transform_get_translation(base_pose[world]) + grid_offset[world]
+    base_g = wp.transform_get_translation(base_pose[world]) + grid_offset[world]  # once per world
     heading = yaw_heading(wp.transform_get_rotation(base_pose[world]))
     for ray in range(pattern.shape[0]):
-        point_b = pattern[ray]
-        x = base_g[0] + heading[0] * point_b[0] - heading[1] * point_b[1]
-        y = base_g[1] + heading[1] * point_b[0] + heading[0] * point_b[1]
-        scan[world, ray] = base_g[2] - grid_height(heights, grid_origin, cell_size, x, y)
+        scan[world, ray] = scan_point(base_g, heading, pattern[ray], heights, grid_origin, cell_size)
 
 
 @wp.kernel(enable_backward=False)
