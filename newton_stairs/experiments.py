@@ -65,6 +65,14 @@ class Budget:
     def spent(self) -> bool:
         return self.seconds is not None and time.monotonic() - self.start >= self.seconds
 
+    def defer(self, stage: str, progress: Callable[[str], None]) -> bool:
+        """True (stage recorded as deferred, status printed) when the budget is spent: do not start it."""
+        if not self.spent():
+            return False
+        self.deferred.append(stage)
+        _status(progress, stage, "deferred", 0.0, "the --minutes budget is spent")
+        return True
+
 
 def _status(progress: Callable[[str], None], stage: str, status: str, seconds: float, detail: str) -> None:
     progress(f"stage {stage}: {status} ({seconds:.1f} s) {detail}")
@@ -93,9 +101,7 @@ def train_stage(
     if done:
         _status(progress, stage, "skipped", 0.0, f"finished: {last}")
         return last
-    if budget.spent():
-        budget.deferred.append(stage)
-        _status(progress, stage, "deferred", 0.0, "the --minutes budget is spent")
+    if budget.defer(stage, progress):
         return None
     start = time.monotonic()
     runner.train(cfg, env_cfg=env_cfg)
@@ -189,8 +195,7 @@ def reproduce_contact_guided(cfg: ReproduceCfg, progress: Callable[[str], None] 
     if _eval_finished(out / "eval.json", [p for _, p in students], cfg.eval):
         _status(progress, "eval", "skipped", 0.0, f"finished: {out / 'eval.json'}")
         return 0
-    if budget.spent():
-        _status(progress, "eval", "deferred", 0.0, "the --minutes budget is spent")
+    if budget.defer("eval", progress):
         return BUDGET_SPENT
     start = time.monotonic()
     specs = [checkpoint_spec(path, name) for name, path in students]
@@ -295,9 +300,7 @@ def cached_stage(
         if {k: stored.get(k) for k in key} == key:
             _status(progress, stage, "skipped", 0.0, f"finished: {path}")
             return stored
-    if budget.spent():
-        budget.deferred.append(stage)
-        _status(progress, stage, "deferred", 0.0, "the --minutes budget is spent")
+    if budget.defer(stage, progress):
         return None
     start = time.monotonic()
     row = key | compute()
