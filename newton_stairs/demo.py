@@ -143,39 +143,28 @@ def record_usd(spec, riser_height: float, path: Path, seconds: float = 6.0, seed
     stage by Newton's USD viewer (``newton.viewer.ViewerUSD``, one frame per control step); opens in any USD
     viewer (usdview, Omniverse, Blender). Returns the episode's summary (frames, climbed, fell)."""
     import newton
-    import torch
 
-    from newton_stairs.env import StairsEnv
-    from newton_stairs.evaluation import EvalCfg, as_policy, eval_env_cfg, load_policy
+    from newton_stairs.evaluation import play_episode, single_episode_env
 
-    cfg = EvalCfg(riser_heights=(riser_height,), episodes=1, seed=seed, episode_length_s=seconds, max_envs=1)
-    env = StairsEnv(eval_env_cfg(spec.task_cfg, cfg), device)
-    policy = as_policy(spec.policy) if spec.policy is not None else load_policy(spec.checkpoint, env)
-    env.reset(np.zeros(1, dtype=np.int32), seed)  # the staircase is placed at reset: set the model after it
+    env, policy = single_episode_env(spec, riser_height, seconds, seed, device)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fps = round(1.0 / env.dt)
     viewer = newton.viewer.ViewerUSD(str(path), fps=fps, num_frames=None)
-    viewer.set_model(env.scene.model)
-    frames, fell, climbed = 0, False, False
+    viewer.set_model(env.scene.model)  # after the reset, which placed the staircase
+    frames = []
+
+    def visit(t: float) -> None:
+        viewer.begin_frame(t)
+        viewer.log_state(env.scene.state_0)
+        viewer.end_frame()
+        frames.append(t)
+
     try:
-        with torch.inference_mode():
-            obs = env.get_observations()
-            for step in range(env.max_episode_length):
-                viewer.begin_frame(step * env.dt)
-                viewer.log_state(env.scene.state_0)
-                viewer.end_frame()
-                frames += 1
-                obs, _, dones, _ = env.step(policy(obs))
-                if bool(dones[0]):  # reset inside the step: the next state belongs to a new episode
-                    fell = bool(env.terminated.numpy()[0])
-                    climbed = bool(env.last_climbed.numpy()[0])
-                    break
-            else:
-                climbed = bool(env.climbed.numpy()[0])
+        fell, climbed = play_episode(env, policy, visit)
     finally:
         viewer.close()
-    return {"usd": str(path), "frames": frames, "fps": fps, "riser_height": riser_height, "climbed": climbed,
+    return {"usd": str(path), "frames": len(frames), "fps": fps, "riser_height": riser_height, "climbed": climbed,
             "fell": fell}  # fmt: skip
 
 

@@ -663,6 +663,33 @@ SAGITTAL_JOINTS = ("hip_pitch", "knee", "ankle")
 """Joint-name suffixes of the sagittal-plane joints that Fig. 4 plots (those the robot has)."""
 
 
+def single_episode_env(spec: PolicySpec, riser_height: float, seconds: float, seed: int = 0, device: str = "cpu"):
+    """(env, policy) for one episode of one world on the task's staircase of ``riser_height``: the env built,
+    the policy loaded onto it, the world reset (the staircase is placed at reset)."""
+    from newton_stairs.env import StairsEnv
+
+    cfg = EvalCfg(riser_heights=(riser_height,), episodes=1, seed=seed, episode_length_s=seconds, max_envs=1)
+    env = StairsEnv(eval_env_cfg(spec.task_cfg, cfg), device)
+    policy = as_policy(spec.policy) if spec.policy is not None else load_policy(spec.checkpoint, env)
+    env.reset(np.zeros(1, dtype=np.int32), seed)
+    return env, policy
+
+
+def play_episode(env, policy: Callable, visit: Callable[[float], None]) -> tuple[bool, bool]:
+    """Runs world 0's episode to its end, calling ``visit(t)`` [s] with the state before every control step;
+    returns (fell, climbed)."""
+    import torch
+
+    with torch.inference_mode():
+        obs = env.get_observations()
+        for step in range(env.max_episode_length):
+            visit(step * env.dt)
+            obs, _, dones, _ = env.step(policy(obs))
+            if bool(dones[0]):  # the world was reset within this step: its state is the next episode's
+                return bool(env.terminated.numpy()[0]), bool(env.last_climbed.numpy()[0])
+    return False, bool(env.climbed.numpy()[0])
+
+
 def record_trace(
     spec: PolicySpec, riser_height: float, seconds: float = 8.0, seed: int = 0, device: str = "cpu"
 ) -> dict:
@@ -672,34 +699,19 @@ def record_trace(
     Returns a JSON-ready dict: ``time``, ``base_x``, ``joints`` (names), ``angle`` / ``torque`` (steps x
     joints), ``first_riser_x`` and ``last_riser_x`` [m] (the transition), ``fell``, ``climbed``.
     """
-    import torch
     import warp as wp
 
-    from newton_stairs.env import StairsEnv
-
-    cfg = EvalCfg(riser_heights=(riser_height,), episodes=1, seed=seed, episode_length_s=seconds, max_envs=1)
-    env = StairsEnv(eval_env_cfg(spec.task_cfg, cfg), device)
-    policy = as_policy(spec.policy) if spec.policy is not None else load_policy(spec.checkpoint, env)
+    env, policy = single_episode_env(spec, riser_height, seconds, seed, device)
     names = env.robot.action_joints
     columns = [i for i, n in enumerate(names) if n.endswith(SAGITTAL_JOINTS)]
     joint_pos, joint_torque = wp.to_torch(env.joint_pos), wp.to_torch(env.joint_torque)
     base = wp.to_torch(env.base_pose)
-    env.reset(np.zeros(1, dtype=np.int32), seed)
-    rows, fell = [], False
-    with torch.inference_mode():
-        obs = env.get_observations()
-        rows.append((0.0, float(base[0, 0]), joint_pos[0, columns].tolist(), joint_torque[0, columns].tolist()))
-        for step in range(1, env.max_episode_length + 1):
-            obs, _, dones, _ = env.step(policy(obs))
-            if bool(dones[0]):  # the world was reset within this step: its state is the next episode's
-                fell = bool(env.terminated.numpy()[0])
-                climbed = bool(env.last_climbed.numpy()[0])
-                break
-            rows.append(
-                (step * env.dt, float(base[0, 0]), joint_pos[0, columns].tolist(), joint_torque[0, columns].tolist())
-            )
-        else:
-            climbed = bool(env.climbed.numpy()[0])
+    rows = []
+
+    def visit(t: float) -> None:
+        rows.append((t, float(base[0, 0]), joint_pos[0, columns].tolist(), joint_torque[0, columns].tolist()))
+
+    fell, climbed = play_episode(env, policy, visit)
     level = env.terrain.levels[0]
     return {
         "riser_height": riser_height,
