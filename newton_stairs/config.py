@@ -452,6 +452,12 @@ class AlgoCfg:
     """rsl-rl's symmetry extension with the mirror loss (prior-knowledge seed, eq. 9)."""
     symmetry_coef: float = 0.5
     """w of eq. 9."""
+    matmul_precision: Literal["highest", "high", "medium"] = "highest"
+    """torch.set_float32_matmul_precision for the run: "high" lets float32 matmuls use TF32 tensor cores (GPU)."""
+    use_mixed_precision: bool = False
+    """rsl-rl's bfloat16 autocast of the PPO (and BC) forward passes and losses in the update."""
+    torch_compile_mode: Literal["default", "max-autotune-no-cudagraphs"] | None = None
+    """rsl-rl's torch.compile of the actor and critic (its CUDA-graph modes do not fit its multi-model forwards)."""
 
     def __post_init__(self):
         check(len(self.hidden_dims) > 0 and min(self.hidden_dims) > 0, "algo_cfg.hidden_dims", "must be positive sizes")

@@ -118,6 +118,7 @@ def to_rsl_rl_cfg(cfg: TrainCfg, env_cfg: EnvCfg) -> dict:
         "desired_kl": a.desired_kl,
         "max_grad_norm": a.max_grad_norm,
         "schedule": "adaptive",
+        "use_mixed_precision": a.use_mixed_precision,
     }
     if cfg.algo in ("ppo-bc", "gated-ppo-bc"):
         algorithm |= {
@@ -146,6 +147,7 @@ def to_rsl_rl_cfg(cfg: TrainCfg, env_cfg: EnvCfg) -> dict:
         # asymmetric actor-critic: the critic also reads the privileged groups
         "obs_groups": {"actor": ["policy"], "critic": ["policy", "critic", "contact"]},
         "num_steps_per_env": a.num_steps_per_env,
+        "torch_compile_mode": a.torch_compile_mode,
         "save_interval": cfg.save_interval,
         "logger": "tensorboard",
         "seed": cfg.seed,
@@ -166,6 +168,8 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
     """An rsl-rl OnPolicyRunner whose checkpoints are written atomically."""
     import torch
     from rsl_rl.runners import OnPolicyRunner
+
+    torch.set_float32_matmul_precision(cfg.algo_cfg.matmul_precision)  # process-wide, as torch keeps it
 
     class AtomicRunner(OnPolicyRunner):
         def _configure_multi_gpu(self) -> None:

@@ -43,6 +43,25 @@ from newton_stairs.config import AlgoCfg
 TINY = {"hidden_dims": (32, 32), "num_steps_per_env": 4}
 """--tiny: a small model and short rollouts, for the CPU smoke run."""
 
+LEARNER_LEVERS = {
+    "tf32": {"matmul_precision": "high"},
+    "bf16": {"use_mixed_precision": True},
+    "tf32_bf16": {"matmul_precision": "high", "use_mixed_precision": True},
+    "minibatch2": {"num_mini_batches": 2},
+    "epochs3": {"num_learning_epochs": 3},
+    "compile": {"torch_compile_mode": "default"},
+    "bc_separate": {},
+}
+"""--levers that change the learner only: extra training rows on the same env (AlgoCfg fields). ``bc_separate``
+turns off PPO-BC's fused BC gradient (``PPOBC.fuse_bc``), the lever's before."""
+
+SIM_LEVERS = {
+    "ls20": {"ls_iterations": 20},
+    "no_multiccd": {"enable_multiccd": False},
+    "ncon16": {"nconmax": 16, "njmax": 96},
+}
+"""--levers that change the solver: a new env per lever (SimCfg fields), raw / env / training rows."""
+
 
 @dataclass
 class Args:
@@ -69,6 +88,10 @@ class Args:
     """Override SimCfg.njmax (constraint rows per world)."""
     multiccd: bool | None = None
     """Override SimCfg.enable_multiccd (default on: two contact points per wheel-box pair)."""
+    levers: tuple[str, ...] = ()
+    """Speed levers measured against the baseline rows in the same run (LEARNER_LEVERS, SIM_LEVERS)."""
+    lever_worlds: tuple[int, ...] | None = None
+    """World counts the levers run at (default: all of --worlds)."""
     cold: bool = False
     """Also time cold (empty kernel cache) and warm start to the first iteration, in subprocesses."""
     tiny: bool = False
@@ -108,13 +131,13 @@ def _rate(step, args: Args, n: int, device) -> float:
     return args.steps * n / (time.perf_counter() - start)
 
 
-def _env_cfg(task: str, n: int, args: Args):
+def _env_cfg(task: str, n: int, args: Args, lever: dict | None = None):
     from newton_stairs.config import TASKS
 
     cfg = dataclasses.replace(TASKS[task](), num_envs=n)
     if args.height_scan_px is not None:
         cfg = dataclasses.replace(cfg, obs=dataclasses.replace(cfg.obs, height_scan_px=args.height_scan_px))
-    return dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, **_sim_overrides(args)))
+    return dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, **(_sim_overrides(args) | (lever or {}))))
 
 
 def _sim_overrides(args: Args) -> dict:
@@ -124,8 +147,17 @@ def _sim_overrides(args: Args) -> dict:
     return {k: v for k, v in given.items() if v is not None}
 
 
-def _algo_cfg(args: Args) -> AlgoCfg:
-    return dataclasses.replace(args.algo_cfg, **TINY) if args.tiny else args.algo_cfg
+def _algo_cfg(args: Args, lever: str | None = None) -> AlgoCfg:
+    cfg = dataclasses.replace(args.algo_cfg, **TINY) if args.tiny else args.algo_cfg
+    return dataclasses.replace(cfg, **LEARNER_LEVERS[lever]) if lever else cfg
+
+
+def check_levers(levers: tuple[str, ...]) -> None:
+    """A one-line error for an unknown lever name, listing the known ones."""
+    unknown = [name for name in levers if name not in LEARNER_LEVERS | SIM_LEVERS]
+    if unknown:
+        known = ", ".join([*LEARNER_LEVERS, *SIM_LEVERS])
+        raise SystemExit(f"--levers: unknown {', '.join(unknown)}; choose from {known}")
 
 
 def _timed(fn, bucket: list, device):
@@ -142,7 +174,7 @@ def _timed(fn, bucket: list, device):
     return wrapper
 
 
-def _train(env, task: str, algo: str, args: Args, device, raw_rate: float) -> dict:
+def _train(env, task: str, algo: str, args: Args, device, raw_rate: float, lever: str | None = None) -> dict:
     """Training rate of whole iterations, then an instrumented run for the split of one iteration."""
     import torch
 
@@ -154,10 +186,12 @@ def _train(env, task: str, algo: str, args: Args, device, raw_rate: float) -> di
         num_envs=env.num_envs,
         device=str(device),
         teacher_checkpoint=args.teacher_checkpoint if algo != "ppo" else None,
-        algo_cfg=_algo_cfg(args),
+        algo_cfg=_algo_cfg(args, lever),
     )
     torch.manual_seed(0)
     runner = make_runner(cfg, env, None, str(device))
+    if lever == "bc_separate":
+        runner.alg.fuse_bc = False
     n, steps_per_it = env.num_envs, cfg.algo_cfg.num_steps_per_env
     with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints a block per iteration
         runner.learn(args.warmup_iterations)
@@ -246,60 +280,105 @@ def _mem(device) -> tuple[float | None, float | None]:
     return round(torch_peak, 2), None if warp_peak is None else round(warp_peak, 2)
 
 
+def _measure(task: str, n: int, algos: list[str], args: Args, device, sim_lever, learner_levers) -> list[dict]:
+    """One env: raw and env rates, then a training row per algorithm, baseline learner and each learner lever."""
+    import torch
+
+    from newton_stairs.env import StairsEnv
+
+    if device.is_cuda:
+        torch.zeros(1, device=f"cuda:{device.ordinal}")  # torch's CUDA state exists before the reset
+        torch.cuda.reset_peak_memory_stats(torch.device("cuda", device.ordinal))
+    t0 = time.perf_counter()
+    env = StairsEnv(_env_cfg(task, n, args, SIM_LEVERS.get(sim_lever)), str(device))
+    build = time.perf_counter() - t0
+    gen = torch.Generator(device=env.device).manual_seed(0)
+    actions = torch.randn(args.steps + args.warmup, n, env.num_actions, device=env.device, generator=gen)
+    raw = _rate(lambda k, env=env: env.scene.step(), args, n, device)
+    full = _rate(lambda k, env=env, actions=actions: env.step(actions[k]), args, n, device)
+    del actions
+    rows = []
+    for learner_lever in [None, *learner_levers]:
+        for algo in algos:
+            if learner_lever == "bc_separate" and algo == "ppo":
+                continue  # PPO has no BC term
+            trained = _train(env, task, algo, args, device, raw, learner_lever)
+            torch_gib, warp_gib = _mem(device)
+            rows.append(
+                {
+                    "task": task,
+                    "worlds": n,
+                    "lever": sim_lever or learner_lever or "baseline",
+                    "build_s": round(build, 1),
+                    "raw_env_steps_per_s": round(raw),
+                    "env_env_steps_per_s": round(full),
+                    **trained,
+                    "env_over_raw": round(full / raw, 3),
+                    "train_over_env": round(trained["train_env_steps_per_s"] / full, 3),
+                    "torch_peak_gib": torch_gib,
+                    "warp_mempool_peak_gib": warp_gib,
+                }
+            )
+            print(rows[-1], flush=True)
+    del env
+    return rows
+
+
 def _fmt(value, spec: str = ",") -> str:
     return "n/a" if value is None else format(value, spec)
 
 
 def main(args: Args) -> dict:
-    import torch
     import warp as wp
 
-    from newton_stairs.env import StairsEnv
-
+    check_levers(args.levers)
     wp.config.log_level = wp.LOG_WARNING
     device = wp.get_device(args.device)
-    rows = []
+    meta = _meta(args, device)
+    result = {"meta": meta, "rows": [], "start": None}
     for task in args.tasks:
         algos = ["ppo"] + (["gated-ppo-bc"] if args.teacher_checkpoint is not None and task == "wheeled-stairs" else [])
         for n in args.worlds:
-            if device.is_cuda:
-                torch.zeros(1, device=f"cuda:{device.ordinal}")  # torch's CUDA state exists before the reset
-                torch.cuda.reset_peak_memory_stats(torch.device("cuda", device.ordinal))
-            t0 = time.perf_counter()
-            env = StairsEnv(_env_cfg(task, n, args), str(device))
-            build = time.perf_counter() - t0
-            gen = torch.Generator(device=env.device).manual_seed(0)
-            actions = torch.randn(args.steps + args.warmup, n, env.num_actions, device=env.device, generator=gen)
-            raw = _rate(lambda k, env=env: env.scene.step(), args, n, device)
-            full = _rate(lambda k, env=env, actions=actions: env.step(actions[k]), args, n, device)
-            del actions
-            for algo in algos:
-                trained = _train(env, task, algo, args, device, raw)
-                torch_gib, warp_gib = _mem(device)
-                rows.append(
-                    {
-                        "task": task,
-                        "worlds": n,
-                        "build_s": round(build, 1),
-                        "raw_env_steps_per_s": round(raw),
-                        "env_env_steps_per_s": round(full),
-                        **trained,
-                        "env_over_raw": round(full / raw, 3),
-                        "train_over_env": round(trained["train_env_steps_per_s"] / full, 3),
-                        "torch_peak_gib": torch_gib,
-                        "warp_mempool_peak_gib": warp_gib,
-                    }
-                )
-                print(rows[-1], flush=True)
-            del env
-    start = None
+            levers = args.levers if args.lever_worlds is None or n in args.lever_worlds else ()
+            for sim_lever in [None, *(name for name in levers if name in SIM_LEVERS)]:
+                # one env per solver setting; the learner levers reuse the baseline env
+                learner_levers = [name for name in levers if name in LEARNER_LEVERS] if sim_lever is None else []
+                result["rows"] += _measure(task, n, algos, args, device, sim_lever, learner_levers)
+                _write(args, result)  # after every env: a run cut short keeps what it measured
     if args.cold:
         start = {"worlds": min(args.worlds), "cold_s": _start_time(args, True), "warm_s": _start_time(args, False)}
-    name = device.name if device.is_cuda else (platform.processor() or platform.machine())
+        result["start"] = start
+    print(
+        f"\ndevice {device} ({meta['device_name']}), commit {meta['commit']}, worlds {meta['worlds']}, "
+        f"{args.steps} timed steps, {args.iterations} timed iterations x {meta['num_steps_per_env']} steps, "
+        f"hidden {meta['hidden_dims']}"
+    )
+    print(
+        "| task | worlds | lever | algo | raw [env-steps/s] | env [env-steps/s] | train [env-steps/s] | env / raw | "
+        "train / env | sim [ms/it] | env kernels [ms/it] | policy [ms/it] | learner [ms/it] | other [ms/it] | "
+        "torch peak [GiB] | warp peak [GiB] |"
+    )
+    print("|---|---:|---|---|" + "---:|" * 12)
+    for r in result["rows"]:
+        s = {k: f"{1e3 * v:.1f}" for k, v in r["split"].items()}
+        print(
+            f"| {r['task']} | {r['worlds']} | {r['lever']} | {r['algo']} | {r['raw_env_steps_per_s']:,} | "
+            f"{r['env_env_steps_per_s']:,} | {r['train_env_steps_per_s']:,} | {r['env_over_raw']:.2f} | "
+            f"{r['train_over_env']:.2f} | {s['simulation_s']} | {s['env_kernels_s']} | {s['policy_s']} | "
+            f"{s['learner_s']} | {s['other_s']} | {_fmt(r['torch_peak_gib'])} | {_fmt(r['warp_mempool_peak_gib'])} |"
+        )
+    if result["start"] is not None:
+        cold, warm, worlds = result["start"]["cold_s"], result["start"]["warm_s"], result["start"]["worlds"]
+        print(f"\nstart to first iteration ({worlds} worlds): cold {cold} s, warm {warm} s")
+    _write(args, result)
+    return result
+
+
+def _meta(args: Args, device) -> dict:
     a = _algo_cfg(args)
-    meta = {
+    return {
         "device": str(device),
-        "device_name": name,
+        "device_name": device.name if device.is_cuda else (platform.processor() or platform.machine()),
         "commit": _commit(),
         "worlds": list(args.worlds),
         "steps": args.steps,
@@ -308,35 +387,17 @@ def main(args: Args) -> dict:
         "hidden_dims": list(a.hidden_dims),
         "height_scan_px": args.height_scan_px,
         "sim_overrides": _sim_overrides(args),
+        "levers": {name: {**LEARNER_LEVERS, **SIM_LEVERS}[name] for name in args.levers},
+        "matmul_precision": a.matmul_precision,
         "num_mini_batches": a.num_mini_batches,
         "num_learning_epochs": a.num_learning_epochs,
     }
-    print(
-        f"\ndevice {device} ({name}), commit {meta['commit']}, worlds {meta['worlds']}, {args.steps} timed steps, "
-        f"{args.iterations} timed iterations x {a.num_steps_per_env} steps, hidden {list(a.hidden_dims)}"
-    )
-    print(
-        "| task | worlds | algo | raw [env-steps/s] | env [env-steps/s] | train [env-steps/s] | env / raw | "
-        "train / env | sim [ms/it] | env kernels [ms/it] | policy [ms/it] | learner [ms/it] | other [ms/it] | "
-        "torch peak [GiB] | warp peak [GiB] |"
-    )
-    print("|---|---:|---|" + "---:|" * 12)
-    for r in rows:
-        s = {k: f"{1e3 * v:.1f}" for k, v in r["split"].items()}
-        print(
-            f"| {r['task']} | {r['worlds']} | {r['algo']} | {r['raw_env_steps_per_s']:,} | "
-            f"{r['env_env_steps_per_s']:,} | {r['train_env_steps_per_s']:,} | {r['env_over_raw']:.2f} | "
-            f"{r['train_over_env']:.2f} | {s['simulation_s']} | {s['env_kernels_s']} | {s['policy_s']} | "
-            f"{s['learner_s']} | {s['other_s']} | {_fmt(r['torch_peak_gib'])} | {_fmt(r['warp_mempool_peak_gib'])} |"
-        )
-    if start is not None:
-        cold, warm = start["cold_s"], start["warm_s"]
-        print(f"\nstart to first iteration ({start['worlds']} worlds): cold {cold} s, warm {warm} s")
-    result = {"meta": meta, "rows": rows, "start": start}
+
+
+def _write(args: Args, result: dict) -> None:
     if args.json is not None:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(result, indent=2) + "\n")
-    return result
 
 
 if __name__ == "__main__":

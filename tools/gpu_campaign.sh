@@ -6,13 +6,13 @@
 #
 #   bash tools/gpu_campaign.sh contact-guided TEACHER_ITERS STUDENT_ITERS [EPISODES]
 #   bash tools/gpu_campaign.sh prior-knowledge ITERS [EPISODES]
-#   bash tools/gpu_campaign.sh bench                      # tools/bench.py at 1024-16384 worlds (issue 7)
-#   bash tools/gpu_campaign.sh levers                     # one bench.py row per speed lever, 4096 worlds
+#   bash tools/gpu_campaign.sh bench                      # tools/bench.py at 1024-16384 worlds + levers (issue 7)
 #   bash tools/gpu_campaign.sh multi-gpu [ITERS]          # 1/2/4/8-GPU runs + tools/scaling_report.py
 #
 # GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; SEED_TEACHER (contact-guided) continues a
 # committed teacher checkpoint; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and
-# NUM_ENVS (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS and BENCH_EXTRA allow a CPU smoke run. Re-running
+# NUM_ENVS (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS / LEVERS and BENCH_EXTRA allow a CPU smoke run;
+# CAMPAIGN_EXTRA adds flags to the reproduce commands (e.g. "--algo-cfg.matmul-precision high"). Re-running
 # a phase on the same tree resumes it (the pipelines skip finished stages), which is how a campaign
 # continues over several calls.
 set -u
@@ -34,6 +34,9 @@ run() {  # bounded command, 25 s kept back for collecting the results
   timeout "$limit" "$@" 2>&1 | grep -v "^Module" >> "$log"
   echo "=== exit ${PIPESTATUS[0]} ($(date -u +%H:%M:%S))" >> "$log"
 }
+save_cache() {  # the device's Warp kernel cache (Newton's + this project's kernels) for the next machine
+  [ -d /root/.cache/warp ] && tar -C /root/.cache/warp -cf - . | xz -3 -T0 > "$out/warp-cache.tar.xz" || true
+}
 collect() {  # root: reports + logs in one tgz, each run's newest checkpoint as its own file
   local root=$1
   tar -C "$root" -czf "$out/$phase.tgz" --exclude='*.pt' . 2>/dev/null || true
@@ -53,18 +56,20 @@ case "$phase" in
     fi
     run python -m newton_stairs reproduce contact-guided --root "$root" --seeds 0 --num-envs "${NUM_ENVS:-4096}" \
       --teacher-iterations "$1" --iterations "$2" --episodes "${3:-1000}" --device "${DEVICE:-cuda:0}" \
-      --save-interval 100
+      --save-interval 100 ${CAMPAIGN_EXTRA:-}
     collect "$root" ;;
   prior-knowledge)
     root=runs/gpu/prior-knowledge
     run python -m newton_stairs reproduce prior-knowledge --root "$root" --num-envs "${NUM_ENVS:-4096}" \
-      --iterations "$1" --episodes "${2:-200}" --device "${DEVICE:-cuda:0}" --save-interval 100
+      --iterations "$1" --episodes "${2:-200}" --device "${DEVICE:-cuda:0}" --save-interval 100 ${CAMPAIGN_EXTRA:-}
     collect "$root" ;;
   bench)
     dev=${DEVICE:-cuda:0}
-    # BENCH_WORLDS / BENCH_EXTRA (e.g. "4" / "--tiny --steps 5 --iterations 1") size a CPU smoke run
+    # BENCH_WORLDS / BENCH_EXTRA (e.g. "4" / "--tiny --steps 5 --iterations 1") size a CPU smoke run;
+    # LEVERS (bench.py --levers names) run at LEVER_WORLDS against the baseline rows of the same process
     read -r -a worlds <<< "${BENCH_WORLDS:-1024 4096 8192 16384}"
     read -r -a extra <<< "${BENCH_EXTRA:-}"
+    read -r -a levers <<< "${LEVERS-tf32 bf16 tf32_bf16 bc_separate minibatch2 epochs3 ls20 no_multiccd ncon16}"
     # warm start: process start to the end of the first training iteration (kernel cache already warm)
     rm -rf /tmp/warm_start
     start=$(date +%s.%N)
@@ -83,17 +88,9 @@ train(TrainCfg(algo='teacher', num_envs=${worlds[0]}, max_iterations=1, device='
                run_dir=Path('/tmp/bench_teacher')), env_cfg=env)"
     teacher=$(ls /tmp/bench_teacher/model_*.pt 2>/dev/null | sort -V | tail -1)
     run python tools/bench.py --device "$dev" --worlds "${worlds[@]}" --height-scan-px 0.75 "${extra[@]}" \
-      ${teacher:+--teacher-checkpoint "$teacher"} --json "$out/bench_gpu.json" ;;
-  levers)
-    # issue 7's levers, each one bench.py row at 4096 worlds against the baseline in the same call
-    read -r -a extra <<< "${BENCH_EXTRA:---iterations 5 --steps 200}"
-    common=(--device "${DEVICE:-cuda:0}" --worlds "${LEVER_WORLDS:-4096}" --height-scan-px 0.75 "${extra[@]}")
-    run python tools/bench.py "${common[@]}" --json "$out/lever_baseline.json"
-    run python tools/bench.py "${common[@]}" --ls-iterations 20 --json "$out/lever_ls20.json"
-    run python tools/bench.py "${common[@]}" --multiccd False --json "$out/lever_no_multiccd.json"
-    run python tools/bench.py "${common[@]}" --algo-cfg.num-mini-batches 2 --json "$out/lever_minibatch2.json"
-    run python tools/bench.py "${common[@]}" --algo-cfg.num-learning-epochs 3 --json "$out/lever_epochs3.json"
-    run python tools/bench.py "${common[@]}" --nconmax 16 --njmax 96 --json "$out/lever_ncon16.json" ;;
+      ${teacher:+--teacher-checkpoint "$teacher"} ${levers[0]:+--levers "${levers[@]}"} \
+      --lever-worlds "${LEVER_WORLDS:-4096}" --json "$out/bench_gpu.json"
+    save_cache ;;
   multi-gpu)
     # issue 8: the same PPO run on 1, 2, 4, 8 GPUs (as many as the machine has), 4096 worlds per GPU, then
     # throughput, scaling efficiency and return per wall-clock minute (tools/scaling_report.py)

@@ -19,6 +19,14 @@ the gradient ``loss.backward()`` delivers into lambda_ppo * dL_ppo + that BC gra
 clipping and optimizer step therefore act on the gradient of L_total. Everything rsl-rl puts into its loss (a
 symmetry mirror loss too) counts as L_ppo. The teacher is no parameter of the actor or critic, so it is never
 all-reduced, clipped, stepped, nor switched by ``train_mode()``.
+
+Fused path (the default whenever lambda_ppo > 0, the actor's output distribution is rsl-rl's Gaussian, whose mean
+is the MLP output itself, and the actor is not torch.compile'd): no second actor forward and backward per
+minibatch. The teacher's mean actions are computed once per update for every stored sample (one forward pass
+instead of one per epoch) and travel with the samples as a temporary observation group; rsl-rl's own actor
+forward then gets a hook on its MLP output mu_s that adds the analytic gradient of the BC term,
+(lambda_bc / lambda_ppo) * 2 w_i (mu_s,i[:k] - mu_t,i) / B, before the parameter hooks scale the sum by lambda_ppo.
+Both paths give the same L_total gradient (tested); lambda_ppo = 0 (pure BC) takes the separate one.
 """
 
 from __future__ import annotations
@@ -36,6 +44,7 @@ import torch.nn as nn
 from rsl_rl.algorithms import PPO
 from rsl_rl.env import VecEnv
 from rsl_rl.models import MLPModel
+from rsl_rl.modules.distribution import GaussianDistribution
 from rsl_rl.storage import RolloutStorage
 from rsl_rl.utils import resolve_class
 from tensordict import TensorDict
@@ -45,6 +54,9 @@ TEACHER_GROUP = "teacher"
 
 BC_WEIGHT_GROUP = "bc_weight"
 """Observation group [w, gate_up, gate_down] (eqs. 6, 4, 5), one row per world and step."""
+
+TEACHER_MEAN_KEY = "_teacher_mean"
+"""Temporary observation group of the stored samples' teacher mean actions, present during a fused update only."""
 
 BCMode = Literal["uniform", "gated"]
 
@@ -222,6 +234,9 @@ class PPOBC(PPO):
         self._bc_grads: list[torch.Tensor | None] | None = None
         self._bc_sums: dict[str, torch.Tensor] = {}
         self._bc_updates = 0
+        # Fused path (module docstring): the BC gradient enters at the MLP output of rsl-rl's own actor forward
+        self.fuse_bc = self.lambda_ppo > 0 and isinstance(self._raw_actor.distribution, GaussianDistribution)
+        self._pending_bc: tuple[torch.Tensor, torch.Tensor] | None = None
 
     def update(self) -> dict[str, float]:
         """Run rsl-rl's PPO update on L_total (eq. 7); return its losses plus the BC statistics.
@@ -233,22 +248,31 @@ class PPOBC(PPO):
         """
         self._bc_sums, self._bc_updates = {}, 0
         storage_generator = self.storage.mini_batch_generator
+        fused = self.fuse_bc and self.actor is self._raw_actor and self.lambda_bc > 0
 
         def mini_batches(num_mini_batches: int, num_epochs: int = 8) -> Generator[RolloutStorage.Batch, None, None]:
             for batch in storage_generator(num_mini_batches, num_epochs):
-                self._arm_bc_gradients(batch)
+                if fused:
+                    self._arm_fused_bc(batch)
+                else:
+                    self._arm_bc_gradients(batch)
                 yield batch
 
         # Shadow the storage's generator on this instance for one update, so rsl-rl's loop gets each batch after us
         self.storage.mini_batch_generator = mini_batches
         hooks = [p.register_hook(partial(self._total_gradient, i)) for i, p in enumerate(self._student_params)]
+        if fused:
+            self._store_teacher_means()
+            hooks.append(self._raw_actor.mlp.register_forward_hook(self._inject_bc_gradient))
         try:
             loss_dict = super().update()
         finally:
             del self.storage.mini_batch_generator
             for hook in hooks:
                 hook.remove()
-            self._bc_grads = None
+            self._bc_grads, self._pending_bc = None, None
+            if TEACHER_MEAN_KEY in self.storage.observations.keys():
+                del self.storage.observations[TEACHER_MEAN_KEY]
         return loss_dict | {key: (total / self._bc_updates).item() for key, total in self._bc_sums.items()}
 
     def save(self) -> dict:
@@ -267,13 +291,69 @@ class PPOBC(PPO):
             cfg["algorithm"]["teacher_cfg"] = copy.deepcopy(cfg["actor"])
         return PPO.construct_algorithm(obs, env, cfg, device)  # type: ignore[return-value]
 
+    def _autocast(self):
+        return torch.amp.autocast(  # type: ignore
+            device_type=torch.device(self.device).type, enabled=self.use_mixed_precision, dtype=torch.bfloat16
+        )
+
+    def _store_teacher_means(self) -> None:
+        """Fused path: mu_t of every stored sample, one teacher pass, as the temporary ``TEACHER_MEAN_KEY`` group."""
+        observations = self.storage.observations
+        with torch.no_grad(), self._autocast():
+            teacher_mean = self.teacher(observations.flatten(0, 1))
+        if teacher_mean.shape[-1] != self.bc_action_dims:
+            raise ValueError(
+                f"the teacher outputs {teacher_mean.shape[-1]} actions, bc_action_dims is {self.bc_action_dims}"
+            )
+        observations[TEACHER_MEAN_KEY] = teacher_mean.reshape(*observations.batch_size, -1)
+
+    def _arm_fused_bc(self, batch: RolloutStorage.Batch) -> None:
+        """Fused path: take the batch's teacher means (and w) out of its observations for the next actor forward."""
+        obs = batch.observations
+        teacher_mean = obs[TEACHER_MEAN_KEY]
+        del obs[TEACHER_MEAN_KEY]  # the batch's own TensorDict: rsl-rl's models and symmetry never see it
+        weight = obs[BC_WEIGHT_GROUP][:, 0] if self.bc_mode == "gated" else None
+        self._pending_bc = (teacher_mean, weight)
+        self._bc_grads = [None] * len(self._student_params)  # armed: the parameter hooks scale by lambda_ppo
+        self._log_gates(obs)
+
+    def _inject_bc_gradient(self, module: nn.Module, inputs, mlp_output: torch.Tensor) -> None:
+        """Forward hook on the actor's MLP: on rsl-rl's first actor forward of the minibatch, hook mu_s's gradient.
+
+        The first rows of the forward are the minibatch's own samples (a symmetry augmentation appends its mirrored
+        ones after them); the BC term reads those rows only, like the separate path.
+        """
+        if self._pending_bc is None or not mlp_output.requires_grad:
+            return
+        (teacher_mean, weight), self._pending_bc = self._pending_bc, None
+        rows, k = teacher_mean.shape[0], self.bc_action_dims
+        with torch.no_grad():
+            diff = mlp_output[:rows, :k].float() - teacher_mean.float()
+            bc = diff.square().sum(dim=-1)  # eq. 1, shape (batch,)
+            w = torch.ones_like(bc) if weight is None else weight.float()
+            bc_grad = torch.zeros_like(mlp_output)
+            scale = 2.0 * self.lambda_bc / (self.lambda_ppo * rows)
+            bc_grad[:rows, :k] = (scale * w[:, None] * diff).to(mlp_output.dtype)
+        mlp_output.register_hook(lambda grad: grad + bc_grad)
+        self._add_bc_stats({"bc": bc.mean(), "bc_weighted": (w * bc).mean(), "bc_weight_mean": w.mean()})
+
+    def _log_gates(self, obs: TensorDict) -> None:
+        if BC_WEIGHT_GROUP in obs.keys() and obs[BC_WEIGHT_GROUP].shape[-1] >= 3:
+            self._add_bc_stats(
+                {"gate_up_mean": obs[BC_WEIGHT_GROUP][:, 1].mean(), "gate_down_mean": obs[BC_WEIGHT_GROUP][:, 2].mean()}
+            )
+
+    def _add_bc_stats(self, stats: dict[str, torch.Tensor]) -> None:
+        for key, value in stats.items():
+            self._bc_sums[key] = self._bc_sums.get(key, 0.0) + value.detach()
+        if "bc" in stats:
+            self._bc_updates += 1
+
     def _arm_bc_gradients(self, batch: RolloutStorage.Batch) -> None:
         """Eqs. 1, 6, 7 on one minibatch: arm the parameter hooks with the gradient of lambda_bc * mean(w * L_bc)."""
         self._bc_grads = None  # disarmed: the hooks pass our own backward through unchanged
         obs = batch.observations
-        with torch.amp.autocast(  # type: ignore
-            device_type=torch.device(self.device).type, enabled=self.use_mixed_precision, dtype=torch.bfloat16
-        ):
+        with self._autocast():
             student_mean = self.actor(obs)[:, : self.bc_action_dims]  # the deterministic output is the mean action
             with torch.no_grad():
                 teacher_mean = self.teacher(obs)
@@ -291,15 +371,8 @@ class PPOBC(PPO):
             grads[: len(actor_grads)] = actor_grads
         self._bc_grads = grads
 
-        stats = {"bc": bc.mean(), "bc_weighted": bc_weighted, "bc_weight_mean": weight.mean()}
-        if BC_WEIGHT_GROUP in obs.keys() and obs[BC_WEIGHT_GROUP].shape[-1] >= 3:
-            stats |= {
-                "gate_up_mean": obs[BC_WEIGHT_GROUP][:, 1].mean(),
-                "gate_down_mean": obs[BC_WEIGHT_GROUP][:, 2].mean(),
-            }
-        for key, value in stats.items():
-            self._bc_sums[key] = self._bc_sums.get(key, 0.0) + value.detach()
-        self._bc_updates += 1
+        self._add_bc_stats({"bc": bc.mean(), "bc_weighted": bc_weighted, "bc_weight_mean": weight.mean()})
+        self._log_gates(obs)
 
     def _total_gradient(self, index: int, grad: torch.Tensor) -> torch.Tensor | None:
         """Parameter hook: rsl-rl's dL_ppo for student parameter ``index`` -> dL_total (eq. 7)."""

@@ -340,6 +340,42 @@ def test_uniform_mode_trains_without_a_bc_weight_group(teacher_checkpoint):
     assert losses[0]["bc_weight_mean"] == 1.0 and not {"gate_up_mean", "gate_down_mean"} & losses[0].keys()
 
 
+@pytest.mark.parametrize("bc_mode", ["gated", "uniform"])
+def test_fused_bc_gradient_takes_the_same_steps_as_the_separate_backward(teacher_checkpoint, bc_mode):
+    """The fused path (teacher means once per update, BC gradient hooked on rsl-rl's own actor forward) and the
+    separate one (a second actor forward + autograd.grad per minibatch) train the same weights over 2 iterations
+    of 2 epochs x 2 minibatches, with the same losses; the temporary teacher-mean group never stays in storage."""
+    groups = STUDENT_GROUPS if bc_mode == "gated" else {k: v for k, v in STUDENT_GROUPS.items() if k != "bc_weight"}
+    runs = []
+    for fuse in (True, False):
+        torch.manual_seed(0)
+        runner = OnPolicyRunner(
+            FakeEnv(groups, 8), ppobc_cfg(teacher_checkpoint, bc_mode=bc_mode, lambda_ppo=0.6, lambda_bc=0.7)
+        )
+        assert runner.alg.fuse_bc  # a Gaussian actor, lambda_ppo > 0: fused by default
+        runner.alg.fuse_bc = fuse
+        losses = record_losses(runner.alg)
+        runner.learn(2)
+        assert ppo_bc.TEACHER_MEAN_KEY not in runner.alg.storage.observations.keys()
+        runs.append(
+            (losses, copy.deepcopy(runner.alg.actor.state_dict()), copy.deepcopy(runner.alg.critic.state_dict()))
+        )
+    (fused_losses, fused_actor, fused_critic), (losses, actor, critic) = runs
+    for name in actor:
+        torch.testing.assert_close(fused_actor[name], actor[name], rtol=1e-5, atol=1e-6)
+    for name in critic:
+        torch.testing.assert_close(fused_critic[name], critic[name], rtol=1e-5, atol=1e-6)
+    for fused, separate in zip(fused_losses, losses, strict=True):
+        assert fused.keys() == separate.keys()
+        for key in fused:
+            assert fused[key] == pytest.approx(separate[key], rel=1e-5, abs=1e-6), key
+
+
+def test_pure_bc_takes_the_separate_path():
+    assert not build(hand_obs(), lambda_ppo=0.0).fuse_bc
+    assert build(hand_obs(), lambda_ppo=0.5).fuse_bc
+
+
 def teacher_error(checkpoint, groups=STUDENT_GROUPS, **algorithm) -> str:
     with pytest.raises(ValueError) as error:
         OnPolicyRunner(FakeEnv(groups, 8), ppobc_cfg(checkpoint, **algorithm))

@@ -38,4 +38,27 @@ def test_cpu_smoke_writes_rows_rates_and_split(tmp_path, capsys):
     assert split["iteration_s"] > 0
     assert row["torch_peak_gib"] is None and result["start"] is None  # CPU: no GPU memory; no --cold
     table = capsys.readouterr().out
-    assert "| wheeled-stairs | 4 | ppo |" in table and "n/a" in table
+    assert "| wheeled-stairs | 4 | baseline | ppo |" in table and "n/a" in table
+
+
+def test_levers_add_rows_against_the_baseline_of_the_same_run(tmp_path):
+    """A learner lever trains again on the baseline env; a solver lever builds its own env with its override."""
+    import json
+
+    bench = _bench()
+    out = tmp_path / "levers.json"
+    levers = ("bf16", "ls20")
+    args = bench.Args(worlds=(4,), steps=5, warmup=2, iterations=1, tiny=True, device="cpu", json=out, levers=levers)
+    bench.main(args)
+    result = json.loads(out.read_text())
+    assert [(r["lever"], r["algo"]) for r in result["rows"]] == [("baseline", "ppo"), ("bf16", "ppo"), ("ls20", "ppo")]
+    baseline, bf16, ls20 = result["rows"]
+    assert bf16["raw_env_steps_per_s"] == baseline["raw_env_steps_per_s"]  # same env, measured once
+    assert all(r["train_env_steps_per_s"] > 0 for r in result["rows"])
+    assert result["meta"]["levers"] == {"bf16": {"use_mixed_precision": True}, "ls20": {"ls_iterations": 20}}
+
+
+def test_an_unknown_lever_is_a_one_line_error():
+    bench = _bench()
+    with pytest.raises(SystemExit, match="--levers: unknown warp9; choose from tf32, "):
+        bench.main(bench.Args(worlds=(4,), device="cpu", levers=("warp9",)))
