@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# One device call of the training campaign (issue 6), after the ../shared/gpu/ bundle and
+# One device call of the training campaign (issue 6), after the ../shared/gpu/ bundle (its parts 1-2 as
+# tools/gpu_bundle_recut.sh's three chunks: with this tree they no longer fit one call each) and
 # `source /tmp/gpu_env.sh`. Every stage is bounded so the call ends inside the per-call limit, and the
 # results land in $OUT: the pipeline's logs, eval/sweep reports and configs (one .tgz), the final
 # checkpoint of every run (one file each, for resuming and for shipping), and the console log.
