@@ -42,3 +42,33 @@ def test_import_is_cheap():
     code = f"import sys, newton_stairs, newton_stairs.config; print(sorted({heavy} & set(sys.modules)))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_learner_speed_options_reach_rsl_rl_and_torch():
+    """AlgoCfg's rsl-rl options land where rsl-rl 5.5.1 reads them; matmul_precision is set by make_runner."""
+    import dataclasses
+
+    import torch
+
+    from newton_stairs.config import AlgoCfg
+    from newton_stairs.runner import TrainCfg, env_cfg_for, make_runner, to_rsl_rl_cfg
+
+    cfg = TrainCfg(algo_cfg=AlgoCfg(use_mixed_precision=True, torch_compile_mode="default"))
+    runner_cfg = to_rsl_rl_cfg(cfg, env_cfg_for(cfg))
+    assert runner_cfg["algorithm"]["use_mixed_precision"] is True and runner_cfg["torch_compile_mode"] == "default"
+    default = to_rsl_rl_cfg(TrainCfg(), env_cfg_for(TrainCfg()))
+    assert default["algorithm"]["use_mixed_precision"] is False and default["torch_compile_mode"] is None
+
+    class NoEnv:  # make_runner sets the precision before rsl-rl touches the env
+        @property
+        def cfg(self):
+            raise RuntimeError("stop")
+
+    before = torch.get_float32_matmul_precision()
+    try:
+        cfg = dataclasses.replace(cfg, algo_cfg=AlgoCfg(matmul_precision="high"))
+        with pytest.raises(RuntimeError, match="stop"):
+            make_runner(cfg, NoEnv(), None, "cpu")
+        assert torch.get_float32_matmul_precision() == "high"
+    finally:
+        torch.set_float32_matmul_precision(before)
