@@ -296,15 +296,20 @@ class PPOBC(PPO):
             device_type=torch.device(self.device).type, enabled=self.use_mixed_precision, dtype=torch.bfloat16
         )
 
-    def _store_teacher_means(self) -> None:
-        """Fused path: mu_t of every stored sample, one teacher pass, as the temporary ``TEACHER_MEAN_KEY`` group."""
-        observations = self.storage.observations
+    def _teacher_mean(self, obs: TensorDict) -> torch.Tensor:
+        """mu_t of the frozen teacher for ``obs`` (no graph), checked to have ``bc_action_dims`` columns."""
         with torch.no_grad(), self._autocast():
-            teacher_mean = self.teacher(observations.flatten(0, 1))
+            teacher_mean = self.teacher(obs)
         if teacher_mean.shape[-1] != self.bc_action_dims:
             raise ValueError(
                 f"the teacher outputs {teacher_mean.shape[-1]} actions, bc_action_dims is {self.bc_action_dims}"
             )
+        return teacher_mean
+
+    def _store_teacher_means(self) -> None:
+        """Fused path: mu_t of every stored sample, one teacher pass, as the temporary ``TEACHER_MEAN_KEY`` group."""
+        observations = self.storage.observations
+        teacher_mean = self._teacher_mean(observations.flatten(0, 1))
         observations[TEACHER_MEAN_KEY] = teacher_mean.reshape(*observations.batch_size, -1)
 
     def _arm_fused_bc(self, batch: RolloutStorage.Batch) -> None:
@@ -355,12 +360,7 @@ class PPOBC(PPO):
         obs = batch.observations
         with self._autocast():
             student_mean = self.actor(obs)[:, : self.bc_action_dims]  # the deterministic output is the mean action
-            with torch.no_grad():
-                teacher_mean = self.teacher(obs)
-        if teacher_mean.shape[-1] != self.bc_action_dims:
-            raise ValueError(
-                f"the teacher outputs {teacher_mean.shape[-1]} actions, bc_action_dims is {self.bc_action_dims}"
-            )
+        teacher_mean = self._teacher_mean(obs)
         bc = bc_loss_per_sample(student_mean, teacher_mean)  # eq. 1, shape (batch,)
         # w of eq. 6 as the env wrote it at this sample's step; uniform PPO-BC differs only here
         weight = obs[BC_WEIGHT_GROUP][:, 0] if self.bc_mode == "gated" else torch.ones_like(bc)
