@@ -2,4 +2,5 @@ import sys
 
 from newton_stairs.cli import main
 
-sys.exit(main())
+if __name__ == "__main__":  # a spawned training process (experiments --jobs) imports this module too
+    sys.exit(main())

@@ -409,6 +409,7 @@ def reproduce_contact_guided_cmd(
     teacher_seed: int = 0,
     teacher_iterations: int | None = None,
     save_interval: int = 100,
+    jobs: int = 1,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """Teacher -> ppo, ppo-bc, gated-ppo-bc students per seed -> eval of the students into <root>/eval.
@@ -430,6 +431,8 @@ def reproduce_contact_guided_cmd(
         teacher_seed: Seed of the teacher run.
         teacher_iterations: Iterations of the teacher stage; default: --iterations.
         save_interval: Iterations between checkpoints.
+        jobs: Training runs at once, each its own process on the device (output in <run>/stage.log): the PPO
+            students beside the teacher, the BC students once it is final. 1: one after the other.
     """
     from newton_stairs.experiments import ReproduceCfg, reproduce_contact_guided
 
@@ -447,6 +450,7 @@ def reproduce_contact_guided_cmd(
         save_interval=save_interval,
         algo_cfg=algo_cfg,
         eval=eval_cfg,
+        jobs=jobs,
     )
     return reproduce_contact_guided(cfg)
 
@@ -481,6 +485,7 @@ def _sweep(
     cot_heights: tuple[float, ...],
     trace_height: float,
     save_interval: int,
+    jobs: int,
     algo_cfg: AlgoCfg,
 ) -> int:
     from newton_stairs.experiments import SweepCfg, sweep_perception
@@ -504,6 +509,7 @@ def _sweep(
         threshold=threshold,
         cot_heights=cot_heights,
         trace_height=trace_height,
+        jobs=jobs,
     )
     return sweep_perception(cfg)
 
@@ -527,6 +533,8 @@ _SWEEP_ARGS = """
         cot_heights: Riser heights of the cost-of-transport measurement on stairs [m] (fig. 6).
         trace_height: Riser height of the joint trace through the walk-to-stairs transition [m] (fig. 4).
         save_interval: Iterations between checkpoints.
+        jobs: Training runs at once, each its own process on the device (output in <run>/stage.log), all of
+            them before the measurements. 1: one P_x after the other.
 """
 
 
@@ -549,6 +557,7 @@ def sweep_perception_cmd(
     cot_heights: tuple[float, ...] = (0.10, 0.16, 0.20),
     trace_height: float = 0.10,
     save_interval: int = 100,
+    jobs: int = 1,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """Per height-scan length P_x: trains biped-stairs (PPO), then its max single step, cost of transport and
@@ -580,6 +589,7 @@ def reproduce_prior_knowledge_cmd(
     cot_heights: tuple[float, ...] = (0.10, 0.16, 0.20),
     trace_height: float = 0.10,
     save_interval: int = 100,
+    jobs: int = 1,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """The prior-knowledge seed's comparison: the biped without the height scan (P_x = 0) and with the

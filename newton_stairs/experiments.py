@@ -25,13 +25,22 @@ Skip / resume rules, per stage (each prints one status line with its wall time):
 ``--minutes`` is a wall budget for the whole invocation: a stage that would start after the budget is
 spent is not started (``deferred``), the command exits 3, and the next invocation continues from there. A
 stage that has started is never cut short, so keep ``--iterations`` small enough for one stage to fit.
+
+``--jobs N`` trains up to N runs at once, each in its own process on the same device (its console output
+goes to ``<run>/stage.log``): the PPO students next to the teacher, then the BC students once the teacher
+is final; every P_x run of a sweep before the measurements. One GPU at 4096 worlds is mostly idle while a
+learner launches its small kernels (docs/performance.md), so a few runs at once share it well.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import math
+import os
+import signal
+import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -95,9 +104,7 @@ def train_stage(
     """Runs one training stage unless finished; its final checkpoint, or None when deferred."""
     from newton_stairs import runner
 
-    run_dir = cfg.resolved_run_dir
-    last = latest_checkpoint(run_dir) if run_dir.is_dir() else None
-    done = last is not None and checkpoint_iteration(last) >= cfg.max_iterations - 1
+    last, done = _progress_of(cfg)
     if done:
         _status(progress, stage, "skipped", 0.0, f"finished: {last}")
         return last
@@ -105,9 +112,132 @@ def train_stage(
         return None
     start = time.monotonic()
     runner.train(cfg, env_cfg=env_cfg)
-    final = latest_checkpoint(run_dir)
+    final = latest_checkpoint(cfg.resolved_run_dir)
     _status(progress, stage, "ran" if last is None else "resumed", time.monotonic() - start, f"-> {final}")
     return final
+
+
+def _progress_of(cfg: TrainCfg) -> tuple[Path | None, bool]:
+    """(newest checkpoint of the run folder or None, whether it is final: ``iter >= max_iterations - 1``)."""
+    run_dir = cfg.resolved_run_dir
+    last = latest_checkpoint(run_dir) if run_dir.is_dir() else None
+    return last, last is not None and checkpoint_iteration(last) >= cfg.max_iterations - 1
+
+
+@dataclass(frozen=True)
+class TrainStage:
+    """One training stage of a pipeline."""
+
+    name: str
+    cfg: TrainCfg | Callable[[Path], TrainCfg]
+    """The run's settings; with ``teacher_from``, the function of the teacher's final checkpoint that makes
+    them (a student's TrainCfg needs an existing teacher file)."""
+    env_cfg: EnvCfg | None = None
+    teacher_from: str | None = None
+    """The stage whose final checkpoint this run learns from (it must come earlier)."""
+
+
+def run_train_stages(
+    stages: Sequence[TrainStage], budget: Budget, progress: Callable[[str], None] = print, jobs: int = 1
+) -> dict[str, Path | None]:
+    """Every stage's final checkpoint (None: deferred, by the budget or an unfinished teacher), in order.
+
+    jobs 1 trains them one after the other in this process; jobs N > 1 keeps up to N training processes
+    (spawned, one per stage, console output to ``<run>/stage.log``) busy, starting the stages in order as
+    soon as their teacher is final. A failed process stops the others and raises; so does SIGTERM."""
+    check(jobs >= 1, "jobs", f"must be >= 1, got {jobs}")
+    names = [stage.name for stage in stages]
+    for k, stage in enumerate(stages):
+        if stage.teacher_from is not None and stage.teacher_from not in names[:k]:
+            raise ValueError(f"stage {stage.name}: its teacher stage {stage.teacher_from!r} must come before it")
+    results: dict[str, Path | None] = {}
+
+    def resolve(stage: TrainStage) -> TrainCfg | None:
+        if stage.teacher_from is None:
+            return stage.cfg
+        teacher = results[stage.teacher_from]
+        if teacher is None:
+            budget.deferred.append(stage.name)
+            _status(progress, stage.name, "deferred", 0.0, "needs the teacher's final checkpoint")
+            return None
+        return stage.cfg(teacher)
+
+    if jobs == 1:
+        for stage in stages:
+            cfg = resolve(stage)
+            results[stage.name] = None if cfg is None else train_stage(stage.name, cfg, budget, progress, stage.env_cfg)
+        return results
+    _run_in_processes(list(stages), budget, progress, jobs, results, resolve)
+    return {stage.name: results[stage.name] for stage in stages}
+
+
+def _run_in_processes(stages, budget, progress, jobs, results, resolve) -> None:
+    import multiprocessing
+    from multiprocessing.connection import wait
+
+    context = multiprocessing.get_context("spawn")  # CUDA and Warp do not survive a fork
+    running: dict[int, tuple] = {}  # process sentinel -> (stage, process, cfg, start, had a checkpoint)
+
+    def stop(signum, frame):
+        raise SystemExit(128 + signum)
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    try:
+        while stages or running:
+            for stage in list(stages):
+                if len(running) >= jobs:
+                    break
+                if stage.teacher_from is not None and stage.teacher_from not in results:
+                    continue  # its teacher is still training
+                stages.remove(stage)
+                cfg = resolve(stage)
+                if cfg is None:
+                    results[stage.name] = None
+                    continue
+                last, done = _progress_of(cfg)
+                if done:
+                    _status(progress, stage.name, "skipped", 0.0, f"finished: {last}")
+                    results[stage.name] = last
+                    continue
+                if budget.defer(stage.name, progress):
+                    results[stage.name] = None
+                    continue
+                log = cfg.resolved_run_dir / "stage.log"
+                log.parent.mkdir(parents=True, exist_ok=True)
+                process = context.Process(target=_train_process, args=(cfg, stage.env_cfg, str(log)), daemon=True)
+                process.start()
+                running[process.sentinel] = (stage, process, cfg, time.monotonic(), last is not None)
+                progress(f"stage {stage.name}: started (pid {process.pid}, log {log})")
+            if not running:
+                continue
+            for sentinel in wait(list(running)):
+                stage, process, cfg, start, resumed = running.pop(sentinel)
+                process.join()
+                if process.exitcode != 0:
+                    log = cfg.resolved_run_dir / "stage.log"
+                    raise RuntimeError(f"stage {stage.name}: training exited with code {process.exitcode}; see {log}")
+                final = latest_checkpoint(cfg.resolved_run_dir)
+                status = "resumed" if resumed else "ran"
+                _status(progress, stage.name, status, time.monotonic() - start, f"-> {final}")
+                results[stage.name] = final
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        for _, process, *_ in running.values():
+            process.terminate()
+        for _, process, *_ in running.values():
+            process.join()
+
+
+def _train_process(cfg: TrainCfg, env_cfg: EnvCfg | None, log: str) -> None:
+    """A spawned training process: stdout and stderr (Python's and the C libraries') append to ``log``."""
+    from newton_stairs import runner
+
+    with open(log, "a") as stream:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.dup2(stream.fileno(), 1)
+        os.dup2(stream.fileno(), 2)
+        runner.train(cfg, env_cfg=env_cfg)
 
 
 # =================================================================================================
@@ -132,8 +262,11 @@ class ReproduceCfg:
     save_interval: int = 100
     algo_cfg: AlgoCfg = AlgoCfg()
     eval: EvalCfg = field(default_factory=EvalCfg)
+    jobs: int = 1
+    """Training runs at once, each in its own process (1: one after the other in this process)."""
 
     def __post_init__(self):
+        check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
         check(
             self.teacher_iterations is None or self.teacher_iterations > 0,
             "teacher_iterations",
@@ -168,26 +301,22 @@ def reproduce_contact_guided(cfg: ReproduceCfg, progress: Callable[[str], None] 
         run_dir=root / "teacher",
         **(common | {"max_iterations": teacher_iterations}),
     )
-    teacher = train_stage("teacher", teacher_cfg, budget, progress)
-    students: list[tuple[str, Path]] = []
+    stages = [TrainStage("teacher", teacher_cfg)]
     for seed in cfg.seeds:
         for algo in STUDENT_ALGOS:
-            stage = f"{algo}/seed{seed}"
-            if algo != "ppo" and teacher is None:
-                budget.deferred.append(stage)
-                _status(progress, stage, "deferred", 0.0, "needs the teacher's final checkpoint")
-                continue
-            student_cfg = TrainCfg(
-                task="wheeled-stairs",
-                algo=algo,
-                seed=seed,
-                run_dir=root / algo / f"seed{seed}",
-                teacher_checkpoint=None if algo == "ppo" else teacher,
-                **common,
-            )
-            final = train_stage(stage, student_cfg, budget, progress)
-            if final is not None:
-                students.append((stage, final))
+            fields = common | {
+                "task": "wheeled-stairs",
+                "algo": algo,
+                "seed": seed,
+                "run_dir": root / algo / f"seed{seed}",
+            }
+            if algo == "ppo":
+                stages.append(TrainStage(f"{algo}/seed{seed}", TrainCfg(**fields)))
+            else:
+                student = functools.partial(_student_cfg, fields)
+                stages.append(TrainStage(f"{algo}/seed{seed}", student, teacher_from="teacher"))
+    finals = run_train_stages(stages, budget, progress, cfg.jobs)
+    students = [(name, final) for name, final in finals.items() if name != "teacher" and final is not None]
     if budget.deferred:
         _status(progress, "eval", "deferred", 0.0, f"{len(budget.deferred)} stage(s) unfinished; run again")
         return BUDGET_SPENT
@@ -203,6 +332,10 @@ def reproduce_contact_guided(cfg: ReproduceCfg, progress: Callable[[str], None] 
     write_report(results, out)
     _status(progress, "eval", "ran", time.monotonic() - start, f"-> {out}")
     return 0
+
+
+def _student_cfg(fields: dict, teacher: Path) -> TrainCfg:
+    return TrainCfg(**fields, teacher_checkpoint=teacher)
 
 
 def _eval_finished(report: Path, checkpoints: Sequence[Path], cfg: EvalCfg) -> bool:
@@ -254,8 +387,12 @@ class SweepCfg:
     trace_height: float = 0.10
     """Riser height of the joint trace through the walk-to-stairs transition [m] (fig. 4)."""
     trace_seconds: float = 8.0
+    jobs: int = 1
+    """Training runs at once (each in its own process, all before the measurements); 1: one P_x after the
+    other, each measured right after its training."""
 
     def __post_init__(self):
+        check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
         check(len(self.px) > 0, "px", "needs at least one P_x")
         check(len(set(self.px)) == len(self.px), "px", f"must not repeat a value, got {self.px}")
         for px in self.px:
@@ -338,11 +475,9 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
     else:
         search = {"search": "bisect", "low": cfg.low, "high": cfg.high, "tolerance": cfg.tolerance}
         search["threshold"] = cfg.threshold
-    rows, traces = [], {}
-    for px in cfg.px:
-        name = f"px{px:g}"
-        task_cfg = biped_stairs(height_scan_px=px)
-        env_cfg = dataclasses.replace(task_cfg, num_envs=cfg.num_envs, seed=cfg.seed)
+
+    def train(px: float) -> TrainStage:
+        env_cfg = dataclasses.replace(biped_stairs(height_scan_px=px), num_envs=cfg.num_envs, seed=cfg.seed)
         train_cfg = TrainCfg(
             task="biped-stairs",
             algo="ppo",
@@ -350,11 +485,21 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
             max_iterations=cfg.iterations,
             seed=cfg.seed,
             device=cfg.device,
-            run_dir=root / name,
+            run_dir=root / f"px{px:g}",
             save_interval=cfg.save_interval,
             algo_cfg=cfg.algo_cfg,
         )
-        checkpoint = train_stage(f"train/{name}", train_cfg, budget, progress, env_cfg=env_cfg)
+        return TrainStage(f"train/px{px:g}", train_cfg, env_cfg)
+
+    trained = run_train_stages([train(px) for px in cfg.px], budget, progress, cfg.jobs) if cfg.jobs > 1 else {}
+    rows, traces = [], {}
+    for px in cfg.px:
+        name = f"px{px:g}"
+        task_cfg = biped_stairs(height_scan_px=px)
+        if cfg.jobs > 1:
+            checkpoint = trained[f"train/{name}"]
+        else:
+            checkpoint = run_train_stages([train(px)], budget, progress)[f"train/{name}"]
         if checkpoint is None:
             for part in ("measure", "cot", "trace"):
                 budget.deferred.append(f"{part}/{name}")

@@ -7,15 +7,20 @@
 #
 #   bash tools/gpu_campaign.sh contact-guided TEACHER_ITERS STUDENT_ITERS [EPISODES]
 #   bash tools/gpu_campaign.sh prior-knowledge ITERS [EPISODES]
+#   bash tools/gpu_campaign.sh both TEACHER_ITERS STUDENT_ITERS BIPED_ITERS [EPISODES [BIPED_EPISODES]]
 #   bash tools/gpu_campaign.sh bench                      # tools/bench.py at 1024-16384 worlds + levers (issue 7)
 #   bash tools/gpu_campaign.sh multi-gpu [ITERS]          # 1/2/4/8-GPU runs + tools/scaling_report.py
 #
 # GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; SEED_TEACHER (contact-guided) continues a
 # committed teacher checkpoint; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and
 # NUM_ENVS (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS / LEVERS and BENCH_EXTRA allow a CPU smoke run;
-# CAMPAIGN_EXTRA adds flags to the reproduce commands (e.g. "--algo-cfg.matmul-precision high"). Re-running
-# a phase on the same tree resumes it (the pipelines skip finished stages), which is how a campaign
-# continues over several calls.
+# CAMPAIGN_EXTRA adds flags to the reproduce commands (e.g. "--algo-cfg.matmul-precision high"); SEEDS
+# (default 0) are the contact-guided student seeds, JOBS (default 1) the training runs each pipeline keeps
+# going at once (`--jobs`); SAVE_INTERVAL (100) the checkpoint interval. Re-running a phase on the same tree
+# resumes it (the pipelines skip finished stages, a cut-short run continues from its newest checkpoint),
+# which is how a campaign continues over several calls. Phase `both` returns at most 8 files: gpu.txt,
+# both.log, reports.tgz (logs, configs, reports of both pipelines) and checkpoints.tar.part-* (every run's
+# newest checkpoint, in 15 MiB pieces: `cat checkpoints.tar.part-* | tar -x`).
 set -u
 export PYTHONUNBUFFERED=1
 phase=$1; shift
@@ -47,23 +52,42 @@ collect() {  # root: reports + logs in one tgz, each run's newest checkpoint as 
     cp "$last" "$out/${name}_$(basename "$last")"
   done
 }
+cg_root=${ROOT:-runs/gpu/contact-guided}
+pk_root=runs/gpu/prior-knowledge
+read -r -a seeds <<< "${SEEDS:-0}"
+contact_guided() {  # TEACHER_ITERS STUDENT_ITERS [EPISODES]
+  # SEED_TEACHER=results/<campaign>/checkpoints/teacher_model_<it>.pt continues a committed teacher (the
+  # teacher stage resumes from it up to TEACHER_ITERS) instead of training one from scratch
+  if [ -n "${SEED_TEACHER:-}" ] && ! ls "$cg_root"/teacher/model_*.pt > /dev/null 2>&1; then
+    mkdir -p "$cg_root/teacher" && cp "$SEED_TEACHER" "$cg_root/teacher/$(basename "$SEED_TEACHER" | sed 's/^teacher_//')"
+  fi
+  run python -m newton_stairs reproduce contact-guided --root "$cg_root" --seeds "${seeds[@]}" \
+    --num-envs "${NUM_ENVS:-4096}" --teacher-iterations "$1" --iterations "$2" --episodes "${3:-1000}" \
+    --device "${DEVICE:-cuda:0}" --save-interval "${SAVE_INTERVAL:-100}" --jobs "${JOBS:-1}" ${CAMPAIGN_EXTRA:-}
+}
+prior_knowledge() {  # ITERS [EPISODES]
+  run python -m newton_stairs reproduce prior-knowledge --root "$pk_root" --num-envs "${NUM_ENVS:-4096}" \
+    --iterations "$1" --episodes "${2:-200}" --device "${DEVICE:-cuda:0}" --save-interval "${SAVE_INTERVAL:-100}" \
+    --jobs "${JOBS:-1}" ${CAMPAIGN_EXTRA:-}
+}
 case "$phase" in
   contact-guided)
-    root=${ROOT:-runs/gpu/contact-guided}
-    # SEED_TEACHER=results/<campaign>/checkpoints/teacher_model_<it>.pt continues a committed teacher (the
-    # teacher stage resumes from it up to TEACHER_ITERS) instead of training one from scratch
-    if [ -n "${SEED_TEACHER:-}" ] && ! ls "$root"/teacher/model_*.pt > /dev/null 2>&1; then
-      mkdir -p "$root/teacher" && cp "$SEED_TEACHER" "$root/teacher/$(basename "$SEED_TEACHER" | sed 's/^teacher_//')"
-    fi
-    run python -m newton_stairs reproduce contact-guided --root "$root" --seeds 0 --num-envs "${NUM_ENVS:-4096}" \
-      --teacher-iterations "$1" --iterations "$2" --episodes "${3:-1000}" --device "${DEVICE:-cuda:0}" \
-      --save-interval 100 ${CAMPAIGN_EXTRA:-}
-    collect "$root" ;;
+    contact_guided "$@"
+    collect "$cg_root" ;;
   prior-knowledge)
-    root=runs/gpu/prior-knowledge
-    run python -m newton_stairs reproduce prior-knowledge --root "$root" --num-envs "${NUM_ENVS:-4096}" \
-      --iterations "$1" --episodes "${2:-200}" --device "${DEVICE:-cuda:0}" --save-interval 100 ${CAMPAIGN_EXTRA:-}
-    collect "$root" ;;
+    prior_knowledge "$@"
+    collect "$pk_root" ;;
+  both)
+    # the two pipelines at once on one GPU (each with JOBS runs at once), each into its own log
+    (log="$out/contact-guided.log"; contact_guided "$1" "$2" "${4:-1000}") &
+    (log="$out/prior-knowledge.log"; prior_knowledge "$3" "${5:-200}") &
+    wait
+    cat "$out/contact-guided.log" "$out/prior-knowledge.log" > "$log" && rm "$out/contact-guided.log" "$out/prior-knowledge.log"
+    mkdir -p runs/gpu
+    tar -C runs/gpu -czf "$out/reports.tgz" --exclude='*.pt' "${cg_root#runs/gpu/}" "${pk_root#runs/gpu/}" 2>/dev/null || true
+    # every run's newest checkpoint, as one tar in pieces that fit the call's 16 MiB per file
+    newest=$(find runs/gpu -name 'model_*.pt' -printf '%h\n' | sort -u | while read -r d; do ls "$d"/model_*.pt | sort -V | tail -1; done)
+    [ -n "$newest" ] && tar -cf - $newest | split -b 15M - "$out/checkpoints.tar.part-" ;;
   bench)
     dev=${DEVICE:-cuda:0}
     # BENCH_WORLDS / BENCH_EXTRA (e.g. "4" / "--tiny --steps 5 --iterations 1") size a CPU smoke run;

@@ -78,6 +78,58 @@ def test_spent_budget_defers_every_stage(tmp_path, capsys):
     assert not list(tmp_path.rglob("model_*.pt"))
 
 
+def test_jobs_train_in_processes_then_skip(tmp_path, capsys):
+    # --jobs 3: teacher and ppo student at once, the BC students once the teacher is final; the same report
+    argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--riser-heights", "0.05"]
+    assert main([*argv, *TINY, "--jobs", "3"]) == 0
+    lines = [line for line in capsys.readouterr().out.splitlines() if line.startswith("stage ")]
+    started = [line.split()[1].rstrip(":") for line in lines if line.split()[2] == "started"]
+    assert started[:2] == ["teacher", "ppo/seed0"] and sorted(started[2:]) == ["gated-ppo-bc/seed0", "ppo-bc/seed0"]
+    # a BC student starts only after the teacher's stage is final
+    teacher_done = next(k for k, line in enumerate(lines) if line.startswith("stage teacher: ran"))
+    assert all(k > teacher_done for k, line in enumerate(lines) if "ppo-bc/seed0: started" in line)
+    assert _statuses("\n".join(lines)) == dict.fromkeys(STAGES, "ran")
+    results = json.loads((tmp_path / "eval" / "eval.json").read_text())["results"]
+    assert [r["name"] for r in results] == STAGES[1:4]  # the pipeline's order, not the finishing order
+    for run in ("teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0"):
+        assert "Learning iteration" in (tmp_path / run / "stage.log").read_text()  # rsl-rl's log went there
+    assert main([*argv, *TINY, "--jobs", "3"]) == 0
+    assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "skipped")
+
+
+def test_failed_training_process_raises_with_its_log(tmp_path):
+    import dataclasses
+
+    from newton_stairs.config import RobotCfg, wheeled_stairs
+    from newton_stairs.experiments import Budget, TrainStage, run_train_stages
+    from newton_stairs.runner import TrainCfg
+
+    env_cfg = dataclasses.replace(wheeled_stairs(), num_envs=2, robot=RobotCfg(usd_path=tmp_path / "missing.usda"))
+    cfg = TrainCfg(num_envs=2, max_iterations=1, device="cpu", run_dir=tmp_path / "run")
+    with pytest.raises(RuntimeError, match=r"stage broken: training exited with code 1; see .*run/stage\.log"):
+        run_train_stages([TrainStage("broken", cfg, env_cfg)], Budget(None), jobs=2)
+    assert "missing.usda" in (tmp_path / "run" / "stage.log").read_text()
+
+
+def test_stage_order_and_jobs_are_checked(tmp_path):
+    from newton_stairs.config import ConfigError
+    from newton_stairs.experiments import Budget, TrainStage, run_train_stages
+    from newton_stairs.runner import TrainCfg
+
+    cfg = TrainCfg(num_envs=2, max_iterations=1, device="cpu", run_dir=tmp_path / "run")
+    with pytest.raises(ValueError, match="its teacher stage 'teacher' must come before it"):
+        run_train_stages([TrainStage("student", lambda t: cfg, teacher_from="teacher")], Budget(None), jobs=2)
+    with pytest.raises(ConfigError, match="must be >= 1, got 0"):
+        run_train_stages([TrainStage("run", cfg)], Budget(None), jobs=0)
+
+
+def test_spent_budget_with_jobs_starts_no_process(tmp_path, capsys):
+    argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--minutes", "1e-9", *TINY]
+    assert main([*argv, "--jobs", "2"]) == 3
+    assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "deferred")
+    assert not list(tmp_path.rglob("stage.log"))
+
+
 SWEEP_FAST = ["--grid-step", "0.45", "--cot-heights", "0.1", "--trace-height", "0.1"]
 
 
@@ -127,6 +179,8 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
         (["sweep", "perception", "--cot-heights", "0.6"], "--cot-heights"),
         (["reproduce", "prior-knowledge", "--trace-height", "0.01"], "--trace-height"),
         (["reproduce", "contact-guided", "--teacher-iterations", "0"], "--teacher-iterations"),
+        (["reproduce", "contact-guided", "--jobs", "0"], "--jobs"),
+        (["sweep", "perception", "--jobs", "0"], "--jobs"),
     ],
 )
 def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):
