@@ -170,6 +170,19 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
     assert all(r["probes"][0][0] == 0.05 for r in rows)  # bisection probes low first
 
 
+def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
+    argv = ["reproduce", "prior-knowledge", "--root", str(tmp_path), "--cot-heights", "0.1", "--trace-height", "0.1"]
+    assert main([*argv, "--grid-step", "0.45", *TINY, "--jobs", "2"]) == 0
+    lines = [line.split()[1:3] for line in capsys.readouterr().out.splitlines() if line.startswith("stage ")]
+    assert lines[:2] == [["train/px0:", "started"], ["train/px0.75:", "started"]]
+    assert sorted(lines[2:4]) == [["train/px0.75:", "ran"], ["train/px0:", "ran"]]
+    assert [name for name, _ in lines[4:]] == [
+        f"{part}/px{p}:" for p in ("0", "0.75") for part in ("measure", "cot", "trace")
+    ]
+    rows = json.loads((tmp_path / "report" / "sweep.json").read_text())["results"]
+    assert [r["px"] for r in rows] == [0.0, 0.75]
+
+
 @pytest.mark.parametrize(
     ("argv", "flag"),
     [
