@@ -18,9 +18,10 @@
 # (default 0) are the contact-guided student seeds, JOBS (default 1) the training runs each pipeline keeps
 # going at once (`--jobs`); SAVE_INTERVAL (100) the checkpoint interval. Re-running a phase on the same tree
 # resumes it (the pipelines skip finished stages, a cut-short run continues from its newest checkpoint),
-# which is how a campaign continues over several calls. Phase `both` returns at most 8 files: gpu.txt,
-# both.log, reports.tgz (logs, configs, reports of both pipelines) and checkpoints.tar.part-* (every run's
-# newest checkpoint, in 15 MiB pieces: `cat checkpoints.tar.part-* | tar -x`).
+# which is how a campaign continues over several calls. A training phase returns gpu.txt, PHASE.log, PHASE.tgz
+# (logs, configs, reports of its pipelines) and checkpoints.tar.part-* (every run's newest checkpoint but those
+# SKIP_CHECKPOINTS, a regex, matches, e.g. "teacher/" for a committed one; 15 MiB pieces, as a call returns at
+# most 8 files of 16 MiB: `cat checkpoints.tar.part-* | tar -x`).
 set -u
 export PYTHONUNBUFFERED=1
 phase=$1; shift
@@ -43,14 +44,15 @@ run() {  # bounded command, 25 s kept back for collecting the results
 save_cache() {  # the device's Warp kernel cache (Newton's + this project's kernels) for the next machine
   [ -d /root/.cache/warp ] && tar -C /root/.cache/warp -cf - . | xz -3 -T0 > "$out/warp-cache.tar.xz" || true
 }
-collect() {  # root: reports + logs in one tgz, each run's newest checkpoint as its own file
-  local root=$1
-  tar -C "$root" -czf "$out/$phase.tgz" --exclude='*.pt' . 2>/dev/null || true
-  for run_dir in $(find "$root" -name 'model_*.pt' -printf '%h\n' | sort -u); do
-    local last; last=$(ls "$run_dir"/model_*.pt | sort -V | tail -1)
-    local name; name=$(realpath --relative-to="$root" "$run_dir" | tr '/' '_')
-    cp "$last" "$out/${name}_$(basename "$last")"
-  done
+collect() {  # roots...: reports + logs of each (no .pt) in $phase.tgz; every run's newest checkpoint
+  # (SKIP_CHECKPOINTS: a regex of paths to leave out, e.g. a committed teacher) as one tar in 15 MiB pieces
+  # (checkpoints.tar.part-*: `cat checkpoints.tar.part-* | tar -x`), so a call returns at most 8 files
+  mkdir -p "$@"
+  tar -czf "$out/$phase.tgz" --exclude='*.pt' "$@" 2>/dev/null || true
+  local newest
+  newest=$(find "$@" -name 'model_*.pt' -printf '%h\n' | sort -u | while read -r d; do ls "$d"/model_*.pt | sort -V | tail -1; done \
+    | grep -Ev "${SKIP_CHECKPOINTS:-^$}")
+  [ -n "$newest" ] && tar -cf - $newest | split -b 15M - "$out/checkpoints.tar.part-"
 }
 cg_root=${ROOT:-runs/gpu/contact-guided}
 pk_root=runs/gpu/prior-knowledge
@@ -83,11 +85,7 @@ case "$phase" in
     (log="$out/prior-knowledge.log"; prior_knowledge "$3" "${5:-200}") &
     wait
     cat "$out/contact-guided.log" "$out/prior-knowledge.log" > "$log" && rm "$out/contact-guided.log" "$out/prior-knowledge.log"
-    mkdir -p runs/gpu
-    tar -C runs/gpu -czf "$out/reports.tgz" --exclude='*.pt' "${cg_root#runs/gpu/}" "${pk_root#runs/gpu/}" 2>/dev/null || true
-    # every run's newest checkpoint, as one tar in pieces that fit the call's 16 MiB per file
-    newest=$(find runs/gpu -name 'model_*.pt' -printf '%h\n' | sort -u | while read -r d; do ls "$d"/model_*.pt | sort -V | tail -1; done)
-    [ -n "$newest" ] && tar -cf - $newest | split -b 15M - "$out/checkpoints.tar.part-" ;;
+    collect "$cg_root" "$pk_root" ;;
   bench)
     dev=${DEVICE:-cuda:0}
     # BENCH_WORLDS / BENCH_EXTRA (e.g. "4" / "--tiny --steps 5 --iterations 1") size a CPU smoke run;
