@@ -527,6 +527,17 @@ class EvalResult:
         out["heights"] = [dataclasses.asdict(h) | {"interval": list(h.interval)} for h in self.heights]
         return out
 
+    @classmethod
+    def from_json(cls, row: dict) -> EvalResult:
+        """The inverse of ``to_json`` (one ``results`` row of an eval.json; no per-episode arrays)."""
+        fields = {f.name for f in dataclasses.fields(HeightResult)}
+        heights = tuple(
+            HeightResult(**({k: v for k, v in h.items() if k in fields} | {"interval": tuple(h["interval"])}))
+            for h in row["heights"]
+        )
+        keys = ("name", "method", "task", "checkpoint", "settings")
+        return cls(heights=heights, **{k: row.get(k, {} if k == "settings" else None) for k in keys})
+
 
 def evaluate_policies(
     specs: Sequence[PolicySpec], cfg: EvalCfg, device: str = "cpu", progress: Callable[[str], None] | None = None
