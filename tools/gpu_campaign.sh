@@ -8,6 +8,7 @@
 #   bash tools/gpu_campaign.sh contact-guided TEACHER_ITERS STUDENT_ITERS [EPISODES]
 #   bash tools/gpu_campaign.sh prior-knowledge ITERS [EPISODES]
 #   bash tools/gpu_campaign.sh both TEACHER_ITERS STUDENT_ITERS BIPED_ITERS [EPISODES [BIPED_EPISODES]]
+#   bash tools/gpu_campaign.sh concurrency [ITERS [RUNS]]   # one PPO run alone, then RUNS at once (--jobs' gain)
 #   bash tools/gpu_campaign.sh bench                      # tools/bench.py at 1024-16384 worlds + levers (issue 7)
 #   bash tools/gpu_campaign.sh multi-gpu [ITERS]          # 1/2/4/8-GPU runs + tools/scaling_report.py
 #
@@ -86,6 +87,25 @@ case "$phase" in
     wait
     cat "$out/contact-guided.log" "$out/prior-knowledge.log" > "$log" && rm "$out/contact-guided.log" "$out/prior-knowledge.log"
     collect "$cg_root" "$pk_root" ;;
+  concurrency)
+    # what `--jobs` buys on one GPU: one PPO run alone (it also compiles the kernels), then RUNS (3) of them
+    # at once, ITERS (30) iterations each; tools/training_curves.py gives each run's and the set's env-steps/s
+    iters=${1:-30}; n=${2:-3}
+    rm -rf runs/gpu/concurrency
+    run python -m newton_stairs train --num-envs "${NUM_ENVS:-4096}" --max-iterations "$iters" \
+      --device "${DEVICE:-cuda:0}" --save-interval 100000 --run-dir runs/gpu/concurrency/alone
+    pids=()
+    for k in $(seq 1 "$n"); do
+      (log="$out/at_once_$k.log"; run python -m newton_stairs train --num-envs "${NUM_ENVS:-4096}" \
+        --max-iterations "$iters" --device "${DEVICE:-cuda:0}" --save-interval 100000 --seed "$k" \
+        --run-dir "runs/gpu/concurrency/at_once/run$k") &
+      pids+=($!)
+    done
+    wait "${pids[@]}"
+    cat "$out"/at_once_*.log >> "$log" && rm "$out"/at_once_*.log
+    run python tools/training_curves.py runs/gpu/concurrency/alone --out "$out/alone"
+    run python tools/training_curves.py runs/gpu/concurrency/at_once/run* --out "$out/at_once"
+    ;;
   bench)
     dev=${DEVICE:-cuda:0}
     # BENCH_WORLDS / BENCH_EXTRA (e.g. "4" / "--tiny --steps 5 --iterations 1") size a CPU smoke run;
