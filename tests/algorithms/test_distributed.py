@@ -20,10 +20,12 @@ def test_two_cpu_processes_train_in_lockstep(tmp_path):
     argv = [sys.executable, "-m", "newton_stairs", "train", "--distributed", "--nproc-per-node", "2"]
     argv += ["--device", "cpu", "--num-envs", "2", "--max-iterations", "3", "--run-dir", str(run)]
     argv += ["--algo-cfg.hidden-dims", "16", "--algo-cfg.num-steps-per-env", "4", "--algo-cfg.num-mini-batches", "1"]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
+    # unbuffered: each rank's line reaches the shared pipe in whole writes, not cut where a full block buffer
+    # happens to end (the other rank's output once landed between a sum and its newline)
+    env = dict(os.environ, OMP_NUM_THREADS="1", PYTHONUNBUFFERED="1")
     result = subprocess.run(argv, capture_output=True, text=True, timeout=900, env=env)
     assert result.returncode == 0, result.stderr[-3000:]
-    sums = dict(re.findall(r"rank (\d)/2: actor parameter sum (\S+)", result.stdout))
+    sums = dict(re.findall(r"rank (\d)/2: actor parameter sum ([-+]?\d\.\d{10}e[-+]\d{2,3})", result.stdout))
     # the ranks simulate different worlds (seed + 1000 * rank), yet end with the same weights: the gradients
     # were averaged over both
     assert set(sums) == {"0", "1"} and sums["0"] == sums["1"]

@@ -1,9 +1,7 @@
 """The README's main job on a shipped-policy folder: tools/ship_policy.py packs a run, ``newton-stairs demo``
 evaluates it on CPU and writes the table, the report files and a USD animation."""
 
-import importlib.util
 import json
-import sys
 
 import pytest
 
@@ -14,7 +12,7 @@ pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="module")
-def shipped(tmp_path_factory):
+def shipped(tmp_path_factory, load_tool):
     from newton_stairs.config import AlgoCfg
     from newton_stairs.runner import TrainCfg, train
 
@@ -26,10 +24,7 @@ def shipped(tmp_path_factory):
     report = tmp / "eval"
     argv = ["eval", "--checkpoint", str(run / "model_1.pt"), "--riser-heights", "0.05", "--episodes", "1"]
     assert main([*argv, "--episode-length-s", "0.2", "--device", "cpu", "--out", str(report)]) == 0
-    spec = importlib.util.spec_from_file_location("ship_policy", REPO_ROOT / "tools" / "ship_policy.py")
-    ship = importlib.util.module_from_spec(spec)
-    sys.modules["ship_policy"] = ship
-    spec.loader.exec_module(ship)
+    ship = load_tool("ship_policy")
     args = ship.Args(run=run, name="tiny", eval=report / "eval.json", card="cpu", commit="abc1234", root=tmp / "p")
     ship.main(args)
     return tmp / "p" / "tiny"

@@ -1,27 +1,14 @@
 """tools/bench.py on the CPU: one tiny run gives the rows, positive rates and a non-negative split."""
 
-import importlib.util
-import sys
-
 import pytest
-
-from newton_stairs.config import REPO_ROOT
 
 pytestmark = pytest.mark.slow
 
 
-def _bench():
-    spec = importlib.util.spec_from_file_location("bench", REPO_ROOT / "tools" / "bench.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["bench"] = module  # dataclasses resolve the module's annotations through sys.modules
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_cpu_smoke_writes_rows_rates_and_split(tmp_path, capsys):
+def test_cpu_smoke_writes_rows_rates_and_split(tmp_path, capsys, load_tool):
     import json
 
-    bench = _bench()
+    bench = load_tool("bench")
     out = tmp_path / "bench.json"
     args = bench.Args(worlds=(4,), steps=5, warmup=2, iterations=1, tiny=True, device="cpu", json=out)
     bench.main(args)
@@ -41,11 +28,11 @@ def test_cpu_smoke_writes_rows_rates_and_split(tmp_path, capsys):
     assert "| wheeled-stairs | 4 | baseline | ppo |" in table and "n/a" in table
 
 
-def test_levers_add_rows_against_the_baseline_of_the_same_run(tmp_path):
+def test_levers_add_rows_against_the_baseline_of_the_same_run(tmp_path, load_tool):
     """A learner lever trains again on the baseline env; a solver lever builds its own env with its override."""
     import json
 
-    bench = _bench()
+    bench = load_tool("bench")
     out = tmp_path / "levers.json"
     levers = ("bf16", "ls20")
     args = bench.Args(worlds=(4,), steps=5, warmup=2, iterations=1, tiny=True, device="cpu", json=out, levers=levers)
@@ -58,7 +45,7 @@ def test_levers_add_rows_against_the_baseline_of_the_same_run(tmp_path):
     assert result["meta"]["levers"] == {"bf16": {"use_mixed_precision": True}, "ls20": {"ls_iterations": 20}}
 
 
-def test_an_unknown_lever_is_a_one_line_error():
-    bench = _bench()
+def test_an_unknown_lever_is_a_one_line_error(load_tool):
+    bench = load_tool("bench")
     with pytest.raises(SystemExit, match="--levers: unknown warp9; choose from tf32, "):
         bench.main(bench.Args(worlds=(4,), device="cpu", levers=("warp9",)))

@@ -1,7 +1,6 @@
 """tools/merge_eval.py: eval.json rows of several reports (the seeds of one method from different device
 calls) re-rendered as one report with the per-method mean +- std over seeds; mismatched reports refused."""
 
-import importlib.util
 import json
 import subprocess
 import sys
@@ -17,12 +16,8 @@ SETTINGS = {"episode_length_s": 20.0, "lin_vel_x_range": [0.3, 1.0], "num_steps"
 
 
 @pytest.fixture(scope="module")
-def merge_eval():
-    spec = importlib.util.spec_from_file_location("merge_eval", REPO_ROOT / "tools" / "merge_eval.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["merge_eval"] = module
-    spec.loader.exec_module(module)
-    return module
+def merge_eval(load_tool):
+    return load_tool("merge_eval")
 
 
 def result(name, method, successes, trials=10, settings=SETTINGS, heights=HEIGHTS):

@@ -1,22 +1,14 @@
 """tools/scaling_report.py's arithmetic on synthetic logs: efficiency against one process and the return at
 the common wall-clock horizon."""
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
 
-from newton_stairs.config import REPO_ROOT
-
 
 @pytest.fixture(scope="module")
-def report():
-    spec = importlib.util.spec_from_file_location("scaling_report", REPO_ROOT / "tools" / "scaling_report.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["scaling_report"] = module
-    spec.loader.exec_module(module)
-    return module
+def report(load_tool):
+    return load_tool("scaling_report")
 
 
 def fps(*values):

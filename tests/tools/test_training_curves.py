@@ -1,22 +1,14 @@
 """tools/training_curves.py on synthetic TensorBoard logs: a resumed run's events files merge in the order
 they were written, and env-steps/s come from the events' wall-clock times (one run, and runs at once)."""
 
-import importlib.util
 import json
-import sys
 
 import pytest
 
-from newton_stairs.config import REPO_ROOT
-
 
 @pytest.fixture(scope="module")
-def curves():
-    spec = importlib.util.spec_from_file_location("training_curves", REPO_ROOT / "tools" / "training_curves.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["training_curves"] = module
-    spec.loader.exec_module(module)
-    return module
+def curves(load_tool):
+    return load_tool("training_curves")
 
 
 def write_run(run, segments, num_envs=4, steps=3):
