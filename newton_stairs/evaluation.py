@@ -807,9 +807,16 @@ def method_summary(results: Sequence[EvalResult]) -> dict[str, list[tuple[float,
     return summary
 
 
+def _setting(results: Sequence[EvalResult], key: str) -> str:
+    """A setting's value, or its values in order of first appearance (``a / b``) when the rows differ
+    (a report merged from several evaluations, e.g. of different devices)."""
+    values = list(dict.fromkeys(str(r.settings.get(key)) for r in results))
+    return " / ".join(values)
+
+
 def format_markdown(results: Sequence[EvalResult]) -> str:
     heights = [h.riser_height for h in results[0].heights]
-    s = results[0].settings
+    s = {key: _setting(results, key) for key in dict.fromkeys(k for r in results for k in r.settings)}
     lines = [
         "# Stair evaluation",
         "",

@@ -91,3 +91,13 @@ def test_cli_error_is_one_line_and_exit_2(tmp_path):
     )
     assert proc.returncode == 2
     assert proc.stderr.strip().splitlines() == [f"error: reports: no such file: {tmp_path / 'x.json'}"]
+
+
+def test_merged_header_names_every_device_and_episode_count(tmp_path, merge_eval):
+    gpu = SETTINGS | {"device": "cuda:0", "episodes_per_height": 1000, "seed": 0}
+    cpu = SETTINGS | {"device": "cpu", "episodes_per_height": 200, "seed": 0}
+    a = report(tmp_path, "a", [result("ppo/seed0", "ppo", (2, 1, 0), settings=gpu)])
+    b = report(tmp_path, "b", [result("ppo/seed1", "ppo", (2, 1, 0), settings=cpu)])
+    header = merge_eval.main(merge_eval.Args(reports=(a, b), out=tmp_path / "m"))[1].read_text().splitlines()[2]
+    assert header.startswith("1000 / 200 episodes per height and policy, 20.0 s each")
+    assert "seed 0," in header and "worlds on cuda:0 / cpu." in header
