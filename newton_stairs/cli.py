@@ -59,7 +59,7 @@ def demo(
         riser_heights: Riser heights [m]; default: the policy's task (5/10/15 cm wheeled, 10/16/20 cm biped).
         episodes: Episodes per height.
         episode_length_s: Episode length [s] (the tasks' 20 s: the shipped policies take ~15 s to climb).
-        out: Folder of eval.json, eval.md, eval.png and episode.usda.
+        out: Folder of eval.json, eval.md, eval.png, episode.usda and (wheeled biped) gates.json / gates.png.
         usd: Write the USD animation (episode.usda, Newton's USD viewer).
         device: Warp / torch device ("cpu", "cuda:0").
         scripted: The scripted wheel-balance rollout (no policy; the legs never lift).
@@ -241,11 +241,12 @@ def eval_cmd(
     lin_vel_x_range: tuple[float, float] | None = DEFAULT_EVAL.lin_vel_x_range,
     episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
     max_envs: int = DEFAULT_EVAL.max_envs,
+    gate_trace_height: float | None = None,
 ) -> int:
     """Evaluates policies at fixed riser heights: success rate with a Wilson 95 % interval, falls, time to climb.
 
     Writes eval.json, eval.md and eval.png into --out. Success: climbed past the last riser and no fall
-    until the episode's time-out (contact-guided seed).
+    until the episode's time-out (contact-guided seed). With --gate-trace-height also gates.json and gates.png.
 
     Args:
         checkpoint: Policy file, repeatable: rsl-rl model_<it>.pt of a run folder or exported TorchScript policy.pt.
@@ -261,8 +262,17 @@ def eval_cmd(
         lin_vel_x_range: Forward speed commands [m/s]; default: the task's forward range.
         episode_length_s: Episode length [s]; default: the task's.
         max_envs: Parallel worlds at most.
+        gate_trace_height: Riser height [m] of one more episode per policy, recorded per control step: wheel
+            contact forces, contact gates and BC weight w (gates.json, gates.png; the contact-guided seed's
+            fig. 3). Wheeled-stairs policies only.
     """
-    from newton_stairs.evaluation import checkpoint_spec, evaluate_policies, format_markdown, write_report
+    from newton_stairs.evaluation import (
+        checkpoint_spec,
+        evaluate_policies,
+        format_markdown,
+        write_gate_trace,
+        write_report,
+    )
     from newton_stairs.runner import resolve_device
 
     check(len(checkpoint) > 0, "checkpoint", "is required (repeat it for several policies)")
@@ -285,12 +295,20 @@ def eval_cmd(
     specs = [checkpoint_spec(path, name, task) for path, name in zip(checkpoint, names, strict=True)]
     unique = [s.name for s in specs]
     check(len(set(unique)) == len(unique), "policy_name", f"names must be unique, got {', '.join(unique)}")
+    if gate_trace_height is not None:
+        h = gate_trace_height
+        check(0.05 <= h <= 0.50, "gate_trace_height", f"must be in [0.05, 0.50] m, got {h}")
+        legged = [s.name for s in specs if s.task_cfg.robot.kind != "wheeled_biped"]
+        check(not legged, "gate_trace_height", f"needs wheeled-stairs policies (no wheels: {', '.join(legged)})")
     device = resolve_device(device)  # after the checks: probing CUDA may print a warning
     if episodes is None and not device.startswith("cuda"):
         cfg = dataclasses.replace(cfg, episodes=8)
     results = evaluate_policies(specs, cfg, device, progress=print)
     print(format_markdown(results))
-    for path in write_report(results, out):
+    files = write_report(results, out)
+    if gate_trace_height is not None:
+        files += write_gate_trace(specs, gate_trace_height, out, episode_length_s, seed, device)
+    for path in files:
         print(f"wrote {path}")
     return 0
 

@@ -180,9 +180,10 @@ def run_policy_demo(
     progress=print,
 ) -> list[Path]:
     """Evaluates a shipped policy on CPU at a few riser heights (eval.json / eval.md / eval.png in ``out``) and
-    records one episode as ``out/episode.usda``; returns the files written. ``riser_heights`` None takes
+    records one episode as ``out/episode.usda`` and, for the wheeled biped, the contact gates of one more
+    (``out/gates.json``, ``gates.png``); returns the files written. ``riser_heights`` None takes
     the shipped policy's task default (5 / 10 / 15 cm for the wheeled biped, 10 / 16 / 20 cm for the biped)."""
-    from newton_stairs.evaluation import EvalCfg, checkpoint_spec, evaluate_policies, write_report
+    from newton_stairs.evaluation import EvalCfg, checkpoint_spec, evaluate_policies, write_gate_trace, write_report
 
     path = policy_path(policy)
     spec = checkpoint_spec(path, name=path.parent.name)
@@ -197,8 +198,8 @@ def run_policy_demo(
     progress(f"evaluating shipped policy {path.parent.name} ({spec.task_cfg.task}) on {device}")
     results = evaluate_policies([spec], cfg, device, progress=progress)
     files = write_report(results, out)
+    height = usd_riser_height if usd_riser_height is not None else riser_heights[len(riser_heights) // 2]
     if usd:
-        height = usd_riser_height if usd_riser_height is not None else riser_heights[len(riser_heights) // 2]
         episode = record_usd(spec, height, Path(out) / "episode.usda", seconds=episode_length_s or 10.0, device=device)
         progress(
             f"USD animation: {episode['usd']} ({episode['frames']} frames at {episode['fps']} fps, riser "
@@ -206,4 +207,7 @@ def run_policy_demo(
             f"{', fell' if episode['fell'] else ''})"
         )
         files.append(Path(episode["usd"]))
+    if spec.task_cfg.robot.kind == "wheeled_biped":
+        files += write_gate_trace([spec], height, out, episode_length_s, device=device)
+        progress(f"contact gates of one episode at {100 * height:g} cm: {files[-1]}")
     return files

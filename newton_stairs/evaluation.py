@@ -674,9 +674,12 @@ SAGITTAL_JOINTS = ("hip_pitch", "knee", "ankle")
 """Joint-name suffixes of the sagittal-plane joints that Fig. 4 plots (those the robot has)."""
 
 
-def single_episode_env(spec: PolicySpec, riser_height: float, seconds: float, seed: int = 0, device: str = "cpu"):
+def single_episode_env(
+    spec: PolicySpec, riser_height: float, seconds: float | None, seed: int = 0, device: str = "cpu"
+):
     """(env, policy) for one episode of one world on the task's staircase of ``riser_height``: the env built,
-    the policy loaded onto it, the world reset (the staircase is placed at reset)."""
+    the policy loaded onto it, the world reset (the staircase is placed at reset). ``seconds`` None: the task's
+    episode length."""
     from newton_stairs.env import StairsEnv
 
     cfg = EvalCfg(riser_heights=(riser_height,), episodes=1, seed=seed, episode_length_s=seconds, max_envs=1)
@@ -772,6 +775,143 @@ def plot_trace(traces: dict[str, dict], path: Path) -> None:
     axes[0, 0].legend(fontsize="small")
     fig.suptitle("Walk-to-stairs transition (shaded: base past the first riser)")
     fig.savefig(path, dpi=120)
+
+
+def record_gate_trace(
+    spec: PolicySpec, riser_height: float, seconds: float | None = None, seed: int = 0, device: str = "cpu"
+) -> dict:
+    """The contact-guided seed's fig. 3 (contact-trigger activation at the risers) for one episode of one world
+    of the wheeled biped on the staircase of ``riser_height``: per control step the time, base x, each wheel's
+    horizontal and vertical contact force ``f_xy``, ``f_z`` [N] (what eqs. 4-5 read; Newton's contact sensor)
+    and ``gate_up``, ``gate_down`` and the BC weight ``w`` (eq. 6) as the env's gate kernel computed them on
+    the device, until the episode ends (``seconds``; None: the task's episode length).
+
+    Every policy of the wheeled task has them (the env computes the gates for any algo; only gated PPO-BC
+    trains with them). Returns a JSON-ready dict: ``checkpoint``, ``time``, ``base_x``, ``f_xy`` / ``f_z``
+    (steps x wheels), ``gate_up``, ``gate_down``, ``w``, ``tau_up`` / ``tau_down`` (the ramps' thresholds [N]),
+    ``riser_x`` (every riser's x [m]), ``fell``, ``climbed``, ``summary`` (:func:`gate_summary`). Raises
+    ConfigError (``checkpoint``) for a biped policy.
+    """
+    check(
+        spec.task_cfg.robot.kind == "wheeled_biped",
+        "checkpoint",
+        f"{spec.name}: contact gates exist for the wheeled biped only, not for {spec.task_cfg.task}",
+    )
+    env, policy = single_episode_env(spec, riser_height, seconds, seed, device)
+    rows = []
+
+    def visit(t: float) -> None:
+        # before the step at t the buffers hold the previous step's contact and gates, i.e. the state at t;
+        # t = 0 (just reset) has no contact solve behind it yet. env.out alternates between two buffer sets
+        # (the step flips them): read it anew each time
+        if t > 0.0:
+            f = env.scene.contact_forces.numpy()[0].astype(np.float64)
+            rows.append((t, float(env.base_pose.numpy()[0, 0]), np.hypot(f[:, 0], f[:, 1]), np.abs(f[:, 2]),
+                         env.out["bc_weight"].numpy()[0].astype(np.float64)))  # fmt: skip
+
+    fell, climbed = play_episode(env, policy, visit)
+    level, g = env.terrain.levels[0], env.cfg.gates
+    bc = np.array([r[4] for r in rows]).reshape(-1, 3)  # [w, gate_up, gate_down] (the env's bc_weight layout)
+    return {
+        "checkpoint": None if spec.checkpoint is None else str(spec.checkpoint),
+        "riser_height": riser_height,
+        "control_dt": env.dt,
+        "wheels": ["left", "right"],
+        "time": [r[0] for r in rows],
+        "base_x": [r[1] for r in rows],
+        "f_xy": [r[2].tolist() for r in rows],
+        "f_z": [r[3].tolist() for r in rows],
+        "w": bc[:, 0].tolist(),
+        "gate_up": bc[:, 1].tolist(),
+        "gate_down": bc[:, 2].tolist(),
+        "tau_up": [v * env.robot_weight for v in g.tau_up],
+        "tau_down": [v * env.robot_weight for v in g.tau_down],
+        "riser_x": [float(level.first_riser_x + i * level.tread_depth) for i in range(level.num_steps)],
+        "fell": fell,
+        "climbed": climbed,
+        "summary": gate_summary([r[3] for r in rows], bc),
+    }
+
+
+def gate_summary(f_z: Sequence[np.ndarray], bc: np.ndarray) -> dict:
+    """Counts of one gate trace: recorded steps, steps with no wheel on the ground (both ``f_z`` = 0), steps
+    with gate_up > 0 and with gate_down = 1, and the mean of w (``bc``: rows of [w, gate_up, gate_down])."""
+    lifted = np.asarray(f_z).reshape(len(bc), -1).max(axis=1) <= 0 if len(bc) else np.zeros(0, bool)
+    return {
+        "steps": len(bc),
+        "steps_no_wheel_contact": int(lifted.sum()),
+        "steps_gate_up_active": int((bc[:, 1] > 0).sum()),
+        "steps_gate_down_full": int((bc[:, 2] >= 1).sum()),
+        "mean_w": float(bc[:, 0].mean()) if len(bc) else None,
+    }
+
+
+GATE_PLOT_WINDOW_S = 0.2
+"""Width of the moving mean drawn over the per-step gates [s]: per control step the wheels of a policy whose
+actions alternate from step to step touch down and lift off, and the gates follow them."""
+
+
+def _moving_mean(values: np.ndarray, width: int) -> np.ndarray:
+    """Centred moving mean of ``width`` samples (fewer at the ends, and for a series shorter than ``width``)."""
+    if values.size == 0:
+        return values
+    kernel = np.ones(min(max(1, width), values.size))
+    return np.convolve(values, kernel, "same") / np.convolve(np.ones_like(values), kernel, "same")
+
+
+def plot_gate_trace(traces: dict[str, dict], path: Path) -> None:
+    """Fig. 3 layout, one column per policy, over time: base x with the risers, the larger wheel's horizontal
+    contact force with the gate_up ramp's thresholds, its vertical force with gate_down's, and w (eq. 6) per
+    control step with the moving means of w, gate_up and gate_down; dotted lines mark the base passing a riser."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4.4 * len(traces), 8.0), layout="constrained")
+    axes = fig.subplots(4, len(traces), squeeze=False, sharex="col")
+    for c, (label, t) in enumerate(traces.items()):
+        time, x = np.asarray(t["time"]), np.asarray(t["base_x"])
+        width = round(GATE_PLOT_WINDOW_S / t["control_dt"])
+        axes[0, c].plot(time, x, color="k", lw=1.0)
+        for riser in t["riser_x"]:
+            axes[0, c].axhline(riser, color="grey", ls="--", lw=0.6)
+        axes[0, c].set_ylabel("base x [m] (dashed: risers)")
+        panels = (("f_xy", "tau_up", "max wheel f_xy [N]"), ("f_z", "tau_down", "max wheel f_z [N]"))
+        for row, (key, tau, ylabel) in enumerate(panels, start=1):
+            force = np.asarray(t[key]).reshape(len(time), -1).max(axis=1)
+            axes[row, c].plot(time, force, color="C0", lw=0.5)
+            for v in t[tau]:
+                axes[row, c].axhline(v, color="k", ls="--", lw=0.6)
+            axes[row, c].set_ylabel(ylabel)
+        axes[3, c].plot(time, t["w"], color="0.75", lw=0.5, label="w per step")
+        for key, color in (("w", "k"), ("gate_up", "C3"), ("gate_down", "C0")):
+            mean = _moving_mean(np.asarray(t[key], dtype=float), width)
+            axes[3, c].plot(time, mean, color=color, lw=1.2, label=f"{key}, {GATE_PLOT_WINDOW_S:g} s mean")
+        axes[3, c].set_ylim(-0.05, 2.1)
+        axes[3, c].set_ylabel("gates, BC weight w")
+        axes[3, c].set_xlabel("time [s]")
+        for row in range(4):
+            for riser in t["riser_x"]:
+                crossed = np.flatnonzero(x >= riser)
+                if crossed.size:
+                    axes[row, c].axvline(time[crossed[0]], color="grey", ls=":", lw=0.8)
+        outcome = "climbed" if t["climbed"] else "fell" if t["fell"] else "did not climb"
+        axes[0, c].set_title(f"{label} ({100 * t['riser_height']:g} cm risers, {outcome})", fontsize="medium")
+    axes[3, 0].legend(fontsize="x-small", loc="upper right")
+    fig.suptitle("Wheel contact and the contact gates (eqs. 4-6) through one episode (dotted: base passes a riser)")
+    fig.savefig(path, dpi=120)
+
+
+def write_gate_trace(
+    specs: Sequence[PolicySpec], riser_height: float, out_dir: Path, seconds: float | None = None, seed: int = 0,
+    device: str = "cpu",
+) -> list[Path]:  # fmt: skip
+    """gates.json ({policy name: record_gate_trace}) and gates.png (plot_gate_trace) in ``out_dir``."""
+    traces = {spec.name: record_gate_trace(spec, riser_height, seconds, seed, device) for spec in specs}
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files = [out_dir / "gates.json", out_dir / "gates.png"]
+    files[0].write_text(json.dumps(traces) + "\n")
+    plot_gate_trace(traces, files[1])
+    return files
 
 
 # =================================================================================================

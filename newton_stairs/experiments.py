@@ -280,8 +280,9 @@ class ReproduceCfg:
 
 
 def reproduce_contact_guided(cfg: ReproduceCfg, progress: Callable[[str], None] = print) -> int:
-    """Teacher -> students per seed -> evaluation of the students; returns the exit code (0 or 3)."""
-    from newton_stairs.evaluation import checkpoint_spec, evaluate_policies, write_report
+    """Teacher -> students per seed -> evaluation of the students -> the first seed's contact gates through one
+    episode (eval/gates.json, gates.png); returns the exit code (0 or 3)."""
+    from newton_stairs.evaluation import checkpoint_spec, evaluate_policies, write_gate_trace, write_report
     from newton_stairs.runner import resolve_device
 
     budget = Budget(cfg.minutes)
@@ -323,15 +324,36 @@ def reproduce_contact_guided(cfg: ReproduceCfg, progress: Callable[[str], None] 
     out = root / "eval"
     if _eval_finished(out / "eval.json", [p for _, p in students], cfg.eval):
         _status(progress, "eval", "skipped", 0.0, f"finished: {out / 'eval.json'}")
+    else:
+        if budget.defer("eval", progress):
+            return BUDGET_SPENT
+        start = time.monotonic()
+        specs = [checkpoint_spec(path, name) for name, path in students]
+        results = evaluate_policies(specs, cfg.eval, resolve_device(cfg.device), progress=progress)
+        write_report(results, out)
+        _status(progress, "eval", "ran", time.monotonic() - start, f"-> {out}")
+    # fig. 3: wheel contact and gates through one episode of the first seed's students at the middle height
+    traced = [(name, path) for name, path in students if name.endswith(f"/seed{cfg.seeds[0]}")]
+    height = cfg.eval.riser_heights[len(cfg.eval.riser_heights) // 2]
+    if _gates_finished(out / "gates.json", traced, height):
+        _status(progress, "gates", "skipped", 0.0, f"finished: {out / 'gates.json'}")
         return 0
-    if budget.defer("eval", progress):
+    if budget.defer("gates", progress):
         return BUDGET_SPENT
     start = time.monotonic()
-    specs = [checkpoint_spec(path, name) for name, path in students]
-    results = evaluate_policies(specs, cfg.eval, resolve_device(cfg.device), progress=progress)
-    write_report(results, out)
-    _status(progress, "eval", "ran", time.monotonic() - start, f"-> {out}")
+    specs = [checkpoint_spec(path, name) for name, path in traced]
+    files = write_gate_trace(specs, height, out, cfg.eval.episode_length_s, cfg.eval.seed, resolve_device(cfg.device))
+    _status(progress, "gates", "ran", time.monotonic() - start, f"-> {files[1]}")
     return 0
+
+
+def _gates_finished(report: Path, traced: Sequence[tuple[str, Path]], height: float) -> bool:
+    if not report.is_file():
+        return False
+    traces = json.loads(report.read_text())
+    wanted = {name: str(path) for name, path in traced}
+    got = {name: t.get("checkpoint") for name, t in traces.items()}
+    return got == wanted and all(t["riser_height"] == height for t in traces.values())
 
 
 def _student_cfg(fields: dict, teacher: Path) -> TrainCfg:

@@ -44,9 +44,13 @@ def test_demo_evaluates_a_shipped_policy_and_writes_usd(shipped, tmp_path, capsy
     assert main([*argv, "--episode-length-s", "0.3", "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert "| policy | 5 cm | 10 cm |" in printed and "| tiny |" in printed
-    assert {p.name for p in out.iterdir()} == {"eval.json", "eval.md", "eval.png", "episode.usda"}
+    written = {"eval.json", "eval.md", "eval.png", "episode.usda", "gates.json", "gates.png"}
+    assert {p.name for p in out.iterdir()} == written
     result = json.loads((out / "eval.json").read_text())["results"][0]
     assert result["method"] == "ppo" and [h["trials"] for h in result["heights"]] == [1, 1]
+    # the wheeled biped's contact gates through one episode at the middle height (10 cm), every step after t = 0
+    gates = json.loads((out / "gates.json").read_text())["tiny"]
+    assert gates["riser_height"] == 0.10 and 1 <= len(gates["time"]) <= 14 and gates["time"][0] == 0.02
     from pxr import Usd
 
     stage = Usd.Stage.Open(str(out / "episode.usda"))
@@ -73,7 +77,7 @@ def test_demo_default_policy_on_two_worlds(tmp_path, capsys):
     assert "| wheeled-gated-ppo-bc |" in printed
     result = json.loads((out / "eval.json").read_text())["results"][0]
     assert result["method"] == "gated-ppo-bc" and result["settings"]["num_envs"] == 2
-    assert not (out / "episode.usda").exists()
+    assert not (out / "episode.usda").exists() and (out / "gates.png").is_file()
 
 
 def test_play_records_a_shipped_policy_as_usd(tmp_path, capsys):

@@ -278,6 +278,87 @@ def test_eval_cli_writes_the_report_for_run_checkpoints_and_torchscript(tmp_path
     assert (out / "eval.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_gate_summary_counts():
+    from newton_stairs.evaluation import gate_summary
+
+    f_z = [np.array([0.0, 0.0]), np.array([80.0, 0.0]), np.array([0.0, 300.0])]
+    bc = np.array([[1.0, 0.0, 0.0], [0.5, 0.25, 0.6], [0.4, 1.0, 1.0]])
+    assert gate_summary(f_z, bc) == {
+        "steps": 3,
+        "steps_no_wheel_contact": 1,
+        "steps_gate_up_active": 2,
+        "steps_gate_down_full": 1,
+        "mean_w": pytest.approx(19 / 30),
+    }
+    assert gate_summary([], np.zeros((0, 3)))["mean_w"] is None
+
+
+def test_moving_mean_of_the_gate_plot():
+    from newton_stairs.evaluation import _moving_mean
+
+    assert _moving_mean(np.arange(6.0), 3) == pytest.approx([0.5, 1, 2, 3, 4, 4.5])  # fewer samples at the ends
+    assert _moving_mean(np.arange(5.0), 10) == pytest.approx([1, 1.5, 2, 2.5, 3])  # longer than the series
+    assert _moving_mean(np.array([7.0]), 1) == pytest.approx([7.0]) and _moving_mean(np.array([]), 3).size == 0
+
+
+@pytest.mark.slow
+def test_gate_trace_holds_the_env_gates_to_the_recorded_forces(tmp_path):
+    """Per recorded step, gate_up / gate_down / w as the env's kernel computed them equal eqs. 4-6 in NumPy on
+    the recorded wheel forces (max over the wheels) and the thresholds scaled by the robot's weight."""
+    from newton_stairs.config import TASKS
+    from newton_stairs.evaluation import PolicySpec, record_gate_trace, write_gate_trace
+
+    task = TASKS["wheeled-stairs"]()
+    spec = PolicySpec("zero", task, policy=lambda obs: torch.zeros(obs["policy"].shape[0], 8))
+    t = record_gate_trace(spec, 0.10, seconds=0.6)
+    steps = len(t["time"])
+    assert 1 <= steps <= 29 and t["time"][0] == pytest.approx(0.02)  # 30 control steps, t = 0 not recorded
+    assert np.diff(t["time"]) == pytest.approx([0.02] * (steps - 1))
+    f_xy, f_z = np.asarray(t["f_xy"]).max(axis=1), np.asarray(t["f_z"]).max(axis=1)
+    assert f_z.max() > 0  # the wheels stand on the ground
+    weight = t["tau_up"][0] / task.gates.tau_up[0]
+    assert t["tau_down"] == pytest.approx([v * weight for v in task.gates.tau_down])
+    up = np.clip((f_xy - t["tau_up"][0]) / (t["tau_up"][1] - t["tau_up"][0]), 0, 1)
+    down = np.clip((f_z - t["tau_down"][0]) / (t["tau_down"][1] - t["tau_down"][0]), 0, 1)
+    assert t["gate_up"] == pytest.approx(up, abs=1e-5) and t["gate_down"] == pytest.approx(down, abs=1e-5)
+    assert t["w"] == pytest.approx((1 + up) * np.clip(1 - down, 0.2, 1), abs=1e-5)
+    # the eval staircase: 5 risers 0.5 m apart from the end of the approach
+    assert np.diff(t["riser_x"]) == pytest.approx([0.5] * 4)
+    summary = t["summary"]
+    assert summary["steps"] == steps and summary["mean_w"] == pytest.approx(np.mean(t["w"]))
+    assert summary["steps_no_wheel_contact"] == int((f_z <= 0).sum())
+    assert summary["steps_gate_up_active"] == int((up > 1e-5).sum()) and summary["steps_gate_down_full"] == int(
+        (down >= 1 - 1e-6).sum()
+    )
+
+    files = write_gate_trace([spec], 0.10, tmp_path, seconds=0.2)
+    assert set(json.loads(files[0].read_text())) == {"zero"}
+    assert files[1].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    biped = PolicySpec("legs", TASKS["biped-stairs"](), policy=lambda obs: obs)
+    with pytest.raises(ConfigError, match="legs: contact gates exist for the wheeled biped only"):
+        record_gate_trace(biped, 0.10)
+
+
+@pytest.mark.slow
+def test_eval_cli_gate_trace(tmp_path, capsys):
+    zero = tmp_path / "zero.pt"
+    torch.jit.script(ZeroPolicy()).save(str(zero))
+    argv = ["eval", "--checkpoint", str(zero), "--task", "wheeled-stairs", "--riser-heights", "0.05", "--episodes"]
+    argv += ["1", "--episode-length-s", "0.2", "--device", "cpu", "--out", str(tmp_path), "--gate-trace-height", "0.1"]
+    assert main(argv) == 0
+    assert f"wrote {tmp_path / 'gates.png'}" in capsys.readouterr().out
+    traces = json.loads((tmp_path / "gates.json").read_text())
+    assert list(traces) == [f"{tmp_path.name}/zero"] and traces[f"{tmp_path.name}/zero"]["riser_height"] == 0.1
+    # a biped policy has no wheels: refused before any evaluation
+    argv = ["eval", "--checkpoint", str(zero), "--task", "biped-stairs", "--gate-trace-height", "0.1"]
+    assert main(argv) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"error: --gate-trace-height needs wheeled-stairs policies (no wheels: {tmp_path.name}/zero)"
+    )
+    assert main(["eval", "--checkpoint", str(zero), "--task", "wheeled-stairs", "--gate-trace-height", "0.6"]) == 2
+    assert "error: --gate-trace-height must be in [0.05, 0.50] m, got 0.6" in capsys.readouterr().err
+
+
 README = str(REPO_ROOT / "README.md")  # a file that is no policy
 
 

@@ -13,7 +13,9 @@ pytestmark = pytest.mark.slow
 
 TINY = ["--num-envs", "2", "--device", "cpu", "--iterations", "1", "--episodes", "2", "--episode-length-s", "0.2"]
 TINY += ["--algo-cfg.num-steps-per-env", "8", "--algo-cfg.hidden-dims", "32", "32"]
-STAGES = ["teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0", "eval"]
+STAGES = ["teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0", "eval", "gates"]
+UNTIL_EVAL = STAGES[:-1]
+"""A pipeline whose budget is spent defers up to the eval and stops there."""
 
 
 def _statuses(out: str) -> dict[str, str]:
@@ -41,10 +43,20 @@ def test_reproduce_runs_every_stage_and_writes_the_report(reproduced):
     code, out = outputs[0]
     assert code == 0
     assert _statuses(out) == dict.fromkeys(STAGES, "ran")
-    assert {p.name for p in (root / "eval").iterdir()} >= {"eval.json", "eval.md", "eval.png"}
+    assert {p.name for p in (root / "eval").iterdir()} >= {
+        "eval.json",
+        "eval.md",
+        "eval.png",
+        "gates.json",
+        "gates.png",
+    }
     results = json.loads((root / "eval" / "eval.json").read_text())["results"]
     assert [r["name"] for r in results] == STAGES[1:4]
     assert all(r["task"] == "wheeled-stairs" for r in results)
+    # fig. 3: each student's gates through one episode at the middle evaluated height, from its checkpoint
+    traces = json.loads((root / "eval" / "gates.json").read_text())
+    assert {name: t["checkpoint"] for name, t in traces.items()} == {r["name"]: r["checkpoint"] for r in results}
+    assert all(t["riser_height"] == 0.1 for t in traces.values())
     assert (root / "gated-ppo-bc" / "seed0" / "model_0.pt").is_file()
 
 
@@ -74,7 +86,7 @@ def test_more_iterations_resume_a_finished_run(reproduced, tmp_path):
 def test_spent_budget_defers_every_stage(tmp_path, capsys):
     argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--minutes", "1e-9", *TINY]
     assert main(argv) == 3
-    assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "deferred")
+    assert _statuses(capsys.readouterr().out) == dict.fromkeys(UNTIL_EVAL, "deferred")
     assert not list(tmp_path.rglob("model_*.pt"))
 
 
@@ -126,7 +138,7 @@ def test_stage_order_and_jobs_are_checked(tmp_path):
 def test_spent_budget_with_jobs_starts_no_process(tmp_path, capsys):
     argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--minutes", "1e-9", *TINY]
     assert main([*argv, "--jobs", "2"]) == 3
-    assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "deferred")
+    assert _statuses(capsys.readouterr().out) == dict.fromkeys(UNTIL_EVAL, "deferred")
     assert not list(tmp_path.rglob("stage.log"))
 
 
