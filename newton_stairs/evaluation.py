@@ -76,6 +76,68 @@ def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tu
     return low, high
 
 
+def _regularized_beta(a: float, b: float, x: float) -> float:
+    """I_x(a, b) by its continued fraction (modified Lentz; Press et al., Numerical Recipes, 6.4)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    if x > (a + 1.0) / (a + b + 2.0):  # the fraction converges fast below the mean: use the symmetry
+        return 1.0 - _regularized_beta(b, a, 1.0 - x)
+    log_front = math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)
+    tiny, c, d = 1e-300, 1.0, 1.0 - (a + b) * x / (a + 1.0)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    f = d
+    for m in range(1, 300):
+        for numerator in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
+                          -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):  # fmt: skip
+            d = 1.0 + numerator * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + numerator / c
+            c = c if abs(c) > tiny else tiny
+            f *= c * d
+        if abs(c * d - 1.0) < 1e-14:
+            break
+    return math.exp(log_front) * f / a
+
+
+def student_t_cdf(t: float, df: int) -> float:
+    """P(T <= t) of Student's t with ``df`` degrees of freedom (via the regularized incomplete beta)."""
+    tail = 0.5 * _regularized_beta(df / 2.0, 0.5, df / (df + t * t))
+    return 1.0 - tail if t > 0 else tail
+
+
+def student_t_quantile(p: float, df: int) -> float:
+    """The ``p`` quantile of Student's t with ``df`` >= 1 degrees of freedom (bisection on the CDF)."""
+    if not 0 < p < 1:
+        raise ValueError(f"p must be in (0, 1), got {p}")
+    if isinstance(df, bool) or not isinstance(df, int | np.integer) or df < 1:
+        raise ValueError(f"df must be an integer >= 1, got {df!r}")
+    if p < 0.5:
+        return -student_t_quantile(1.0 - p, df)
+    low, high = 0.0, 1.0
+    while student_t_cdf(high, df) < p:
+        high *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if student_t_cdf(mid, df) < p else (low, mid)
+        if high - low < 1e-12 * max(1.0, high):
+            break
+    return 0.5 * (low + high)
+
+
+def seed_interval(rates: Sequence[float], confidence: float = 0.95) -> tuple[float, float] | None:
+    """Student-t interval of the mean success rate over seeds: ``mean -+ t_{n-1} s / sqrt(n)`` with the
+    sample std ``s`` of the seeds' rates, clipped to [0, 1]; None for fewer than 2 seeds. It covers the
+    seed-to-seed spread of training, which each seed's Wilson interval (its episodes) does not."""
+    n = len(rates)
+    if n < 2:
+        return None
+    mean, sd = float(np.mean(rates)), float(np.std(rates, ddof=1))
+    half = student_t_quantile(0.5 + confidence / 2, n - 1) * sd / math.sqrt(n)
+    return max(0.0, mean - half), min(1.0, mean + half)
+
+
 # =================================================================================================
 # the success rule on a scripted trajectory
 # =================================================================================================
@@ -931,8 +993,20 @@ def _cm(height: float) -> str:
     return f"{100 * height:g} cm"
 
 
-def method_summary(results: Sequence[EvalResult]) -> dict[str, list[tuple[float, float, int]]]:
-    """Methods with several policies (seeds): per height (mean, sample std, count) of their success rates."""
+@dataclass(frozen=True)
+class SeedSummary:
+    """One method's success rate at one height over its policies (seeds)."""
+
+    mean: float
+    std: float
+    """Sample standard deviation of the seeds' rates."""
+    policies: int
+    interval: tuple[float, float]
+    """Student-t 95 % interval of the mean over seeds (:func:`seed_interval`)."""
+
+
+def method_summary(results: Sequence[EvalResult]) -> dict[str, list[SeedSummary]]:
+    """Methods with several policies (seeds): per height the mean, sample std and t interval of their rates."""
     by_method: dict[str, list[EvalResult]] = {}
     for r in results:
         by_method.setdefault(r.method, []).append(r)
@@ -942,7 +1016,8 @@ def method_summary(results: Sequence[EvalResult]) -> dict[str, list[tuple[float,
             continue
         rates = np.array([[h.success_rate for h in r.heights] for r in group])
         summary[method] = [
-            (float(m), float(s), len(group)) for m, s in zip(rates.mean(0), rates.std(0, ddof=1), strict=True)
+            SeedSummary(float(column.mean()), float(column.std(ddof=1)), len(group), seed_interval(column))
+            for column in rates.T
         ]
     return summary
 
@@ -973,14 +1048,21 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
     lines += [f"| {r.name} | " + " | ".join(_cell(h) for h in r.heights) + " |" for r in results]
     summary = method_summary(results)
     if summary:
-        lines += ["", "## Per method: mean +- std of the seeds' success rates [%]", ""]
+        lines += [
+            "",
+            "## Per method over seeds: mean +- std of the seeds' success rates [%] [Student-t 95 % interval of the "
+            "mean]",
+            "",
+        ]
         lines += [
             "| method | seeds | " + " | ".join(_cm(h) for h in heights) + " |",
             "|---|---|" + "---|" * len(heights),
         ]
         for method, cells in summary.items():
-            row = " | ".join(f"{_pct(m)} +- {_pct(sd)}" for m, sd, _ in cells)
-            lines.append(f"| {method} | {cells[0][2]} | {row} |")
+            row = " | ".join(
+                f"{_pct(c.mean)} +- {_pct(c.std)} [{_pct(c.interval[0])}, {_pct(c.interval[1])}]" for c in cells
+            )
+            lines.append(f"| {method} | {cells[0].policies} | {row} |")
     lines += [
         "",
         "## Per height",
@@ -1038,7 +1120,8 @@ def write_report(results: Sequence[EvalResult], out_dir: Path) -> list[Path]:
     summary = method_summary(results)
     if summary:
         report["methods"] = {
-            method: [{"mean": m, "std": sd, "policies": n} for m, sd, n in cells] for method, cells in summary.items()
+            method: [dataclasses.asdict(c) | {"interval": list(c.interval)} for c in cells]
+            for method, cells in summary.items()
         }
     files[0].write_text(json.dumps(report, indent=2) + "\n")
     files[1].write_text(format_markdown(results))

@@ -49,6 +49,42 @@ def test_wilson_interval_matches_hand_values(successes, trials, expected):
     assert low == pytest.approx(expected[0], abs=5e-5) and high == pytest.approx(expected[1], abs=5e-5)
 
 
+@pytest.mark.parametrize(
+    "df, expected",
+    [(1, 12.7062), (2, 4.3027), (3, 3.1824), (4, 2.7764), (5, 2.5706), (10, 2.2281), (30, 2.0423), (10**6, 1.9600)],
+)
+def test_student_t_quantile_matches_the_table(df, expected):
+    """Two-sided 95 % critical values t_{0.975, df} of any statistics table (df = 10^6: the normal's 1.95996)."""
+    from newton_stairs.evaluation import student_t_quantile
+
+    assert student_t_quantile(0.975, df) == pytest.approx(expected, abs=5e-5)
+    assert student_t_quantile(0.025, df) == pytest.approx(-expected, abs=5e-5)
+
+
+def test_student_t_cdf_closed_forms_and_bad_input():
+    from newton_stairs.evaluation import student_t_cdf, student_t_quantile
+
+    # df = 1 is the Cauchy distribution: 1/2 + atan(t) / pi; df = 2: 1/2 + t / (2 sqrt(2 + t^2))
+    for t in (-3.0, -0.5, 0.0, 0.7, 4.0):
+        assert student_t_cdf(t, 1) == pytest.approx(0.5 + math.atan(t) / math.pi, abs=1e-12)
+        assert student_t_cdf(t, 2) == pytest.approx(0.5 + t / (2 * math.sqrt(2 + t * t)), abs=1e-12)
+    assert student_t_quantile(0.5, 7) == pytest.approx(0.0, abs=1e-9)
+    for p, df in ((0.0, 3), (1.0, 3), (0.9, 0), (0.9, 2.5)):
+        with pytest.raises(ValueError):
+            student_t_quantile(p, df)
+
+
+def test_seed_interval():
+    from newton_stairs.evaluation import seed_interval
+
+    # rates 0.2, 0.4, 0.6: mean 0.4, s = 0.2, t_{0.975, 2} = 4.3027 -> half 4.3027 * 0.2 / sqrt(3) = 0.4968
+    low, high = seed_interval([0.2, 0.4, 0.6])
+    assert low == 0.0 and high == pytest.approx(0.4 + 0.4968, abs=1e-4)  # clipped at 0
+    low, high = seed_interval([0.90, 0.92])  # mean 0.91, s = 0.014142, t_{0.975, 1} = 12.7062 -> half 0.127062
+    assert low == pytest.approx(0.782938, abs=1e-5) and high == 1.0
+    assert seed_interval([0.5, 0.5, 0.5]) == (0.5, 0.5) and seed_interval([0.3]) is None
+
+
 def test_wilson_interval_edges_and_bad_input():
     assert wilson_interval(0, 0) == (0.0, 1.0)
     assert wilson_interval(0, 7)[0] == 0.0 and wilson_interval(7, 7)[1] == 1.0

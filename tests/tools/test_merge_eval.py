@@ -60,6 +60,7 @@ def test_merge_gives_the_seed_statistics_of_one_report(tmp_path, merge_eval):
     # ppo at 5 cm: 20, 40, 60 % over its three seeds -> mean 40 %, sample std 20 %
     ppo = merged["methods"]["ppo"][0]
     assert ppo["policies"] == 3 and ppo["mean"] == pytest.approx(0.4) and ppo["std"] == pytest.approx(0.2)
+    assert ppo["interval"] == pytest.approx([0.0, 0.4 + 4.3027 * 0.2 / 3**0.5], abs=1e-4)  # Student t, 2 dof
     gated = merged["methods"]["gated"][2]
     assert gated["mean"] == pytest.approx(0.5) and gated["std"] == pytest.approx(0.1)
     # the same as one report of all six rows written at once
