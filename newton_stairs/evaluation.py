@@ -950,11 +950,11 @@ def plot_gate_trace(traces: dict[str, dict], path: Path) -> None:
         axes[3, c].set_ylim(-0.05, 2.1)
         axes[3, c].set_ylabel("gates, BC weight w")
         axes[3, c].set_xlabel("time [s]")
+        # the first step the base is past each riser it reaches, marked in every panel of the column
+        crossings = [time[np.argmax(x >= riser)] for riser in t["riser_x"] if (x >= riser).any()]
         for row in range(4):
-            for riser in t["riser_x"]:
-                crossed = np.flatnonzero(x >= riser)
-                if crossed.size:
-                    axes[row, c].axvline(time[crossed[0]], color="grey", ls=":", lw=0.8)
+            for when in crossings:
+                axes[row, c].axvline(when, color="grey", ls=":", lw=0.8)
         outcome = "climbed" if t["climbed"] else "fell" if t["fell"] else "did not climb"
         axes[0, c].set_title(f"{label} ({100 * t['riser_height']:g} cm risers, {outcome})", fontsize="medium")
     axes[3, 0].legend(fontsize="x-small", loc="upper right")
