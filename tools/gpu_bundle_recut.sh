@@ -6,8 +6,9 @@
 #   carry [".gpu_bundle/chunk1"]  command  bash .gpu_bundle/chunk1/stash.sh
 #   carry [".gpu_bundle/chunk2"]  command  bash .gpu_bundle/chunk2/stash.sh   (assembles part 1, empties part 2)
 #   carry [".gpu_bundle/part3"]   command  bash .gpu_bundle/part3/stash.sh && source /tmp/gpu_env.sh && ...
-# To carry this project's compiled kernels too, replace .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz by the
-# warp-cache.tar.xz that `tools/gpu_campaign.sh bench` leaves in $OUT.
+# To carry this project's compiled kernels too (and the Newton kernels its scenes build), compiled on CPU:
+#   python tools/aot_kernel_cache.py --base .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz \
+#     --out .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz
 set -euo pipefail
 b=${1:-.gpu_bundle}
 [ -f "$b/part1/site.tar.xz.1" ] && [ -f "$b/part2/site.tar.xz.2" ] || { echo "$b/part1 and $b/part2 needed" >&2; exit 2; }

@@ -39,8 +39,14 @@ run() {  # bounded command, 25 s kept back for collecting the results
   local limit=$(( $(left) - 25 ))
   [ "$limit" -gt 10 ] || { echo "skipped (no time left): $*" >> "$log"; return; }
   echo "=== $* ($(left) s left, $(date -u +%H:%M:%S))" >> "$log"
-  timeout "$limit" "$@" 2>&1 | grep -v "^Module" >> "$log"
-  echo "=== exit ${PIPESTATUS[0]} ($(date -u +%H:%M:%S))" >> "$log"
+  local raw; raw=$(mktemp)
+  timeout "$limit" "$@" 2>&1 | tee "$raw" | grep -v "^Module" >> "$log"
+  local rc=${PIPESTATUS[0]}
+  # Warp's module loads, counted: "(cached)" ones came from the carried kernel cache (tools/aot_kernel_cache.py)
+  echo "warp module loads: $(grep -c '^Module.*(compiled)' "$raw") compiled," \
+    "$(grep -c '^Module.*(cached)' "$raw") cached" >> "$log"
+  rm -f "$raw"
+  echo "=== exit $rc ($(date -u +%H:%M:%S))" >> "$log"
 }
 save_cache() {  # the device's Warp kernel cache (Newton's + this project's kernels) for the next machine
   [ -d /root/.cache/warp ] && tar -C /root/.cache/warp -cf - . | xz -3 -T0 > "$out/warp-cache.tar.xz" || true
