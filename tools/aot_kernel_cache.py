@@ -1,7 +1,8 @@
 """Compile, on this CPU machine, the CUDA kernels a GPU run needs into a Warp kernel cache to carry there.
 
-A fresh device machine compiles every Warp module it loads the first time (~55 s of device time for this
-project's modules and the Newton kernels its scenes build, beside the ../shared/gpu cache of Newton's).
+A fresh device machine compiles every Warp module it loads that its cache lacks: with the ../shared/gpu
+cache of Newton's kernels, this project's modules and the Newton kernels its scenes build still compile
+(docs/performance.md: 65.9 s to the first training iteration then, 21 s with every kernel cached).
 Warp's NVRTC compiles CUBINs without a GPU, and a module's cache name depends on its code and block size,
 not on the machine, so this tool builds each task's environment on CPU Warp (a few worlds, a few steps),
 takes every module that ran, compiles it for the GPU architecture with ``wp.compile_aot_module`` and
@@ -42,7 +43,9 @@ class Args:
     height_scan_px: tuple[float, ...] = (0.0, 0.75)
     """Biped scan lengths to build: the scan's size changes no kernel code, but each one is stepped once."""
     worlds: int = 2
+    """Worlds per environment (the kernels do not depend on the count)."""
     steps: int = 3
+    """Control steps with random actions per environment, after its reset."""
 
 
 def fail(field: str, message: str) -> None:
@@ -123,7 +126,6 @@ def main(args: Args) -> None:
                 tar.extractall(root, filter="data")
         import warp as wp
 
-        wp.config.quiet = True
         wp.init()  # CPU modules compile into (or load from) the usual cache; the CUDA ones go to root
         cache = root / wp.__version__
         modules = run_modules(args)
