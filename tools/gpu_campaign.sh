@@ -39,13 +39,14 @@ run() {  # bounded command, 25 s kept back for collecting the results
   local limit=$(( $(left) - 25 ))
   [ "$limit" -gt 10 ] || { echo "skipped (no time left): $*" >> "$log"; return; }
   echo "=== $* ($(left) s left, $(date -u +%H:%M:%S))" >> "$log"
-  local raw; raw=$(mktemp)
-  timeout "$limit" "$@" 2>&1 | tee "$raw" | grep -v "^Module" >> "$log"
+  local stamp; stamp=$(mktemp)
+  timeout "$limit" "$@" 2>&1 | grep -v "^Module" >> "$log"
   local rc=${PIPESTATUS[0]}
-  # Warp's module loads, counted: "(cached)" ones came from the carried kernel cache (tools/aot_kernel_cache.py)
-  echo "warp module loads: $(grep -c '^Module.*(compiled)' "$raw") compiled," \
-    "$(grep -c '^Module.*(cached)' "$raw") cached" >> "$log"
-  rm -f "$raw"
+  # what the Warp kernel cache lacked: binaries it gained during the command (all processes, --jobs included);
+  # with the cache of tools/aot_kernel_cache.py carried, none of this project's modules should be among them
+  echo "warp modules compiled during it: $(find "${WARP_CACHE_PATH:-$HOME/.cache/warp}" \( -name '*.cubin' -o \
+    -name '*.ptx' -o -name '*.o' \) -newer "$stamp" 2>/dev/null | wc -l)" >> "$log"
+  rm -f "$stamp"
   echo "=== exit $rc ($(date -u +%H:%M:%S))" >> "$log"
 }
 save_cache() {  # the device's Warp kernel cache (Newton's + this project's kernels) for the next machine
