@@ -27,6 +27,8 @@ from pathlib import Path
 
 import tyro
 
+from newton_stairs.config import TASKS, ConfigError, check
+
 TASK_NAMES = ("wheeled-stairs-teacher", "wheeled-stairs", "biped-stairs")
 
 
@@ -48,30 +50,21 @@ class Args:
     """Control steps with random actions per environment, after its reset."""
 
 
-def fail(field: str, message: str) -> None:
-    print(f"error: {field}: {message}", file=sys.stderr)
-    raise SystemExit(2)
-
-
 def check_args(args: Args) -> None:
-    from newton_stairs.config import TASKS
-
     unknown = [t for t in args.tasks if t not in TASKS]
-    if unknown:
-        fail("--tasks", f"unknown task(s) {', '.join(unknown)}; choose from {', '.join(TASKS)}")
-    if args.base is not None and not args.base.is_file():
-        fail("--base", f"{args.base} is not a file; give a cache .tar.xz or leave the flag out")
-    if not args.out.name.endswith(".tar.xz"):
-        fail("--out", f"must end in .tar.xz, got {args.out.name}")
-    if args.arch < 50:
-        fail("--arch", f"must be a CUDA compute capability such as 90, got {args.arch}")
-    if args.worlds < 1 or args.steps < 1:
-        fail("--worlds/--steps", "must be >= 1")
+    check(not unknown, "tasks", f"unknown task(s) {', '.join(unknown)}; choose from {', '.join(TASKS)}")
+    check(
+        args.base is None or args.base.is_file(),
+        "base",
+        f"{args.base} is not a file; give a cache .tar.xz or leave the flag out",
+    )
+    check(args.out.name.endswith(".tar.xz"), "out", f"must end in .tar.xz, got {args.out.name}")
+    check(args.arch >= 50, "arch", f"must be a CUDA compute capability such as 90, got {args.arch}")
+    check(args.worlds >= 1, "worlds", f"must be >= 1, got {args.worlds}")
+    check(args.steps >= 1, "steps", f"must be >= 1, got {args.steps}")
 
 
 def env_configs(args: Args) -> list:
-    from newton_stairs.config import TASKS
-
     cfgs = []
     for name in args.tasks:
         cfg = dataclasses.replace(TASKS[name](), num_envs=args.worlds)
@@ -146,4 +139,8 @@ def main(args: Args) -> None:
 
 
 if __name__ == "__main__":
-    main(tyro.cli(Args))
+    try:
+        main(tyro.cli(Args))
+    except ConfigError as err:
+        print(f"error: --{err.field}: {err.message}", file=sys.stderr)
+        raise SystemExit(2) from None
