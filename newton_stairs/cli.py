@@ -26,7 +26,17 @@ from tyro.extras import SubcommandApp
 
 from newton_stairs.authoring.robots import ROBOT_PRESETS, BipedParams, WheeledBipedParams
 from newton_stairs.authoring.stairs import STAIRS_PRESETS, StairsParams
-from newton_stairs.config import REPO_ROOT, USD_ASSETS, AlgoCfg, AlgoName, ConfigError, TaskName, check
+from newton_stairs.config import (
+    REPO_ROOT,
+    RISER_HEIGHT_RANGE,
+    USD_ASSETS,
+    AlgoCfg,
+    AlgoName,
+    ConfigError,
+    TaskName,
+    check,
+    check_length,
+)
 from newton_stairs.evaluation import EvalCfg
 
 app = SubcommandApp()
@@ -217,7 +227,7 @@ def play_cmd(
     from newton_stairs.demo import record_usd
     from newton_stairs.evaluation import checkpoint_spec
 
-    check(0.05 <= riser_height <= 0.50, "riser_height", f"must be in [0.05, 0.50] m, got {riser_height}")
+    check_length(riser_height, RISER_HEIGHT_RANGE, "riser_height")
     check(seconds > 0, "seconds", f"must be > 0, got {seconds}")
     check(Path(out).suffix in (".usda", ".usd"), "out", f"must end in .usda or .usd, got {out}")
     episode = record_usd(checkpoint_spec(checkpoint, task=task), riser_height, out, seconds, seed, device)
@@ -296,8 +306,7 @@ def eval_cmd(
     unique = [s.name for s in specs]
     check(len(set(unique)) == len(unique), "policy_name", f"names must be unique, got {', '.join(unique)}")
     if gate_trace_height is not None:
-        h = gate_trace_height
-        check(0.05 <= h <= 0.50, "gate_trace_height", f"must be in [0.05, 0.50] m, got {h}")
+        check_length(gate_trace_height, RISER_HEIGHT_RANGE, "gate_trace_height")
         legged = [s.name for s in specs if s.task_cfg.robot.kind != "wheeled_biped"]
         check(not legged, "gate_trace_height", f"needs wheeled-stairs policies (no wheels: {', '.join(legged)})")
     device = resolve_device(device)  # after the checks: probing CUDA may print a warning

@@ -37,6 +37,18 @@ def check(condition: bool, field: str, message: str) -> None:
         raise ConfigError(field, message)
 
 
+RISER_HEIGHT_RANGE = (0.05, 0.50)
+"""Riser heights [m] the stairs generator, the training terrain, evaluation and the sweeps accept."""
+TREAD_DEPTH_RANGE = (0.25, 0.50)
+"""Tread depths [m] likewise (the longest fits the height grid's tile; the shortest holds the robot's feet)."""
+
+
+def check_length(value: float, bounds: tuple[float, float], field: str, *, each: bool = False) -> None:
+    """Raises :class:`ConfigError` for ``field`` unless ``bounds[0] <= value <= bounds[1]`` (a length in m)."""
+    lo, hi = bounds
+    check(lo <= value <= hi, field, f"{'each ' if each else ''}must be in [{lo:.2f}, {hi:.2f}] m, got {value}")
+
+
 @dataclass(frozen=True)
 class RobotCfg:
     """Which robot, from which USD file, and what the loader expects to find in it."""
@@ -123,20 +135,22 @@ class TerrainCfg:
 
     def __post_init__(self):
         lo, hi = self.riser_range
+        rlo, rhi = RISER_HEIGHT_RANGE
         check(
-            0.05 <= lo <= hi <= 0.50,
+            rlo <= lo <= hi <= rhi,
             "terrain.riser_range",
-            f"must satisfy 0.05 <= lo <= hi <= 0.50 m, got {self.riser_range}",
+            f"must satisfy {rlo:.2f} <= lo <= hi <= {rhi:.2f} m, got {self.riser_range}",
         )
         tlo, thi = self.tread_range
+        dlo, dhi = TREAD_DEPTH_RANGE
         check(
-            0.25 <= tlo <= thi <= 0.50,
+            dlo <= tlo <= thi <= dhi,
             "terrain.tread_range",
-            f"must satisfy 0.25 <= lo <= hi <= 0.50 m, got {self.tread_range}",
+            f"must satisfy {dlo:.2f} <= lo <= hi <= {dhi:.2f} m, got {self.tread_range}",
         )
         check(self.num_levels >= 1, "terrain.num_levels", f"must be >= 1, got {self.num_levels}")
         for h in self.riser_heights:
-            check(0.05 <= h <= 0.50, "terrain.riser_heights", f"each must be in [0.05, 0.50] m, got {h}")
+            check_length(h, RISER_HEIGHT_RANGE, "terrain.riser_heights", each=True)
         check(self.num_steps >= 1, "terrain.num_steps", f"must be >= 1, got {self.num_steps}")
         check(
             0 <= self.init_level_max < self.level_count,

@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from newton_stairs.config import EnvCfg, check
+from newton_stairs.config import RISER_HEIGHT_RANGE, TREAD_DEPTH_RANGE, EnvCfg, check, check_length
 
 # =================================================================================================
 # statistics
@@ -219,10 +219,10 @@ class EvalCfg:
     def __post_init__(self):
         check(len(self.riser_heights) > 0, "riser_heights", "needs at least one height")
         for h in self.riser_heights:
-            check(0.05 <= h <= 0.50, "riser_heights", f"each must be in [0.05, 0.50] m, got {h}")
+            check_length(h, RISER_HEIGHT_RANGE, "riser_heights", each=True)
         check(len(set(self.riser_heights)) == len(self.riser_heights), "riser_heights", "must not repeat a height")
         check(self.episodes > 0, "episodes", f"must be > 0, got {self.episodes}")
-        check(0.25 <= self.tread_depth <= 0.50, "tread_depth", f"must be in [0.25, 0.50] m, got {self.tread_depth}")
+        check_length(self.tread_depth, TREAD_DEPTH_RANGE, "tread_depth")
         check(self.num_steps is None or self.num_steps >= 1, "num_steps", f"must be >= 1, got {self.num_steps}")
         if self.lin_vel_x_range is not None:
             lo, hi = self.lin_vel_x_range
@@ -682,8 +682,8 @@ class StepHeightSearch:
 
 def max_step_height(
     success_at: Callable[[float], float],
-    low: float = 0.05,
-    high: float = 0.50,
+    low: float = RISER_HEIGHT_RANGE[0],
+    high: float = RISER_HEIGHT_RANGE[1],
     tolerance: float = 0.01,
     threshold: float = 0.5,
 ) -> StepHeightSearch:

@@ -47,7 +47,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
-from newton_stairs.config import REPO_ROOT, AlgoCfg, EnvCfg, biped_stairs, check
+from newton_stairs.config import REPO_ROOT, RISER_HEIGHT_RANGE, AlgoCfg, EnvCfg, biped_stairs, check, check_length
 from newton_stairs.evaluation import EvalCfg
 from newton_stairs.runner import TrainCfg, latest_checkpoint
 
@@ -399,8 +399,8 @@ class SweepCfg:
     search: Literal["grid", "bisect"] = "grid"
     """grid: every height low, low + grid_step, ... high in one pass (one env: cheap on a GPU); bisect: a
     bisection of [low, high] to ``tolerance`` (one env per probe)."""
-    low: float = 0.05
-    high: float = 0.50
+    low: float = RISER_HEIGHT_RANGE[0]
+    high: float = RISER_HEIGHT_RANGE[1]
     grid_step: float = 0.05
     tolerance: float = 0.01
     threshold: float = 0.5
@@ -423,18 +423,15 @@ class SweepCfg:
         check(self.minutes is None or self.minutes > 0, "minutes", f"must be > 0, got {self.minutes}")
         check(self.num_envs > 0, "num_envs", f"must be > 0, got {self.num_envs}")
         check(self.search in ("grid", "bisect"), "search", f"must be grid or bisect, got {self.search!r}")
-        check(0.05 <= self.low < self.high <= 0.50, "low", f"need 0.05 <= low < high <= 0.50 m, got {self.low}")
+        lo, hi = RISER_HEIGHT_RANGE
+        check(lo <= self.low < self.high <= hi, "low", f"need {lo:.2f} <= low < high <= {hi:.2f} m, got {self.low}")
         check(self.grid_step > 0, "grid_step", f"must be > 0, got {self.grid_step}")
         check(self.tolerance > 0, "tolerance", f"must be > 0, got {self.tolerance}")
         check(0 < self.threshold <= 1, "threshold", f"must be in (0, 1], got {self.threshold}")
         check(len(self.cot_heights) > 0, "cot_heights", "needs at least one riser height")
         for h in self.cot_heights:
-            check(0.05 <= h <= 0.50, "cot_heights", f"each must be in [0.05, 0.50] m, got {h}")
-        check(
-            0.05 <= self.trace_height <= 0.50,
-            "trace_height",
-            f"must be in [0.05, 0.50] m, got {self.trace_height}",
-        )
+            check_length(h, RISER_HEIGHT_RANGE, "cot_heights", each=True)
+        check_length(self.trace_height, RISER_HEIGHT_RANGE, "trace_height")
         check(self.trace_seconds > 0, "trace_seconds", f"must be > 0, got {self.trace_seconds}")
 
     @property

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from newton_stairs.authoring.stairs import StairsParams
-from newton_stairs.config import TerrainCfg
+from newton_stairs.config import TREAD_DEPTH_RANGE, TerrainCfg
 
 
 def _snap(value: float, cell: float) -> float:
@@ -60,7 +60,7 @@ class StairTerrain:
         self.levels: list[StairsParams] = [
             StairsParams(
                 riser_height=round(h, 6),
-                tread_depth=round(min(max(t, 0.25), 0.50), 6),
+                tread_depth=round(min(max(t, TREAD_DEPTH_RANGE[0]), TREAD_DEPTH_RANGE[1]), 6),
                 num_steps=cfg.num_steps,
                 approach_length=cfg.approach_length,
                 top_length=_snap(cfg.top_length, cell),

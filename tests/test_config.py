@@ -5,7 +5,15 @@ import sys
 
 import pytest
 
-from newton_stairs.config import ConfigError, RobotCfg, SimCfg
+from newton_stairs.config import (
+    RISER_HEIGHT_RANGE,
+    TREAD_DEPTH_RANGE,
+    ConfigError,
+    RobotCfg,
+    SimCfg,
+    TerrainCfg,
+    check_length,
+)
 
 
 def test_sim_defaults_are_200hz_physics_50hz_control():
@@ -29,6 +37,37 @@ def test_invalid_sim_values_name_the_field(kwargs, field):
         SimCfg(**kwargs)
     assert err.value.field == field
     assert str(err.value).startswith(field)
+
+
+@pytest.mark.parametrize("value", [0.05, 0.2, 0.5])
+def test_check_length_accepts_the_closed_range(value):
+    check_length(value, RISER_HEIGHT_RANGE, "riser_height")
+
+
+@pytest.mark.parametrize(
+    "value, each, message",
+    [
+        (0.049, False, "must be in [0.05, 0.50] m, got 0.049"),
+        (0.51, True, "each must be in [0.05, 0.50] m, got 0.51"),
+    ],
+)
+def test_check_length_names_the_field_and_the_bounds(value, each, message):
+    with pytest.raises(ConfigError) as err:
+        check_length(value, RISER_HEIGHT_RANGE, "riser_height", each=each)
+    assert err.value.field == "riser_height" and str(err.value).endswith(message)
+
+
+def test_terrain_ranges_use_the_shared_bounds():
+    # one bound for the generator, the training terrain and evaluation: its edges pass, beyond them fails
+    TerrainCfg(riser_range=RISER_HEIGHT_RANGE, tread_range=TREAD_DEPTH_RANGE, riser_heights=RISER_HEIGHT_RANGE)
+    for kwargs, field in [
+        ({"riser_range": (0.04, 0.2)}, "terrain.riser_range"),
+        ({"tread_range": (0.3, 0.55)}, "terrain.tread_range"),
+        ({"riser_heights": (0.1, 0.6)}, "terrain.riser_heights"),
+    ]:
+        with pytest.raises(ConfigError) as err:
+            TerrainCfg(**kwargs)
+        assert err.value.field == field
 
 
 def test_robot_cfg_resolves_committed_assets():

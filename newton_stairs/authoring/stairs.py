@@ -15,7 +15,7 @@ from pathlib import Path
 from pxr import Usd
 
 from newton_stairs.authoring import usd_build as ub
-from newton_stairs.config import check
+from newton_stairs.config import RISER_HEIGHT_RANGE, TREAD_DEPTH_RANGE, check, check_length
 
 ROOT = "Stairs"
 """Default prim of every stairs file; contact sensors match counterpart shapes with ``/Stairs/*``."""
@@ -45,8 +45,8 @@ class StairsParams:
     friction: float = 1.0
 
     def __post_init__(self):
-        check(0.05 <= self.riser_height <= 0.50, "riser_height", f"must be in [0.05, 0.50] m, got {self.riser_height}")
-        check(0.25 <= self.tread_depth <= 0.50, "tread_depth", f"must be in [0.25, 0.50] m, got {self.tread_depth}")
+        check_length(self.riser_height, RISER_HEIGHT_RANGE, "riser_height")
+        check_length(self.tread_depth, TREAD_DEPTH_RANGE, "tread_depth")
         check(self.num_steps >= 1, "num_steps", f"must be >= 1, got {self.num_steps}")
         for name in ("approach_length", "top_length", "width", "exit_length", "ground_thickness"):
             check(getattr(self, name) > 0, name, f"must be > 0, got {getattr(self, name)}")
