@@ -5,18 +5,23 @@ cache of Newton's kernels, this project's modules and the Newton kernels its sce
 (docs/performance.md: 65.9 s to the first training iteration then, 21 s with every kernel cached).
 Warp's NVRTC compiles CUBINs without a GPU, and a module's cache name depends on its code and block size,
 not on the machine, so this tool builds each task's environment on CPU Warp (a few worlds, a few steps),
-takes every module that ran, compiles it for the GPU architecture with ``wp.compile_aot_module`` and
+takes every module that ran, compiles it for the GPU architecture (``wp.compile_aot_module``'s compile) and
 writes the cache as a .tar.xz that ``tools/gpu_bundle_recut.sh``'s part 3 restores into /root/.cache/warp:
 
     python tools/aot_kernel_cache.py --base .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz \
         --out .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz
 
-``--base`` merges an existing cache (modules already in it are not compiled again). A module Newton builds
-only on CUDA (another code path or block size) is not in it and still compiles there. Exit 2 on bad input.
+The block size is part of the name, and CPU Warp launches everything at block size 1, so the tool records
+the block size each ``wp.launch`` / ``wp.launch_tiled`` asks for and compiles the module at the size a CUDA
+launch of the same call uses (MuJoCo-Warp's tiled Cholesky and line-search kernels ask for 32, 64 or 128;
+a launch that asks for none runs at 256). ``--base`` merges an existing cache (modules already in it are
+not compiled again). A module Newton builds only on CUDA (another code path) is not in it and still
+compiles there. Exit 2 on bad input.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import lzma
 import sys
@@ -76,37 +81,79 @@ def env_configs(args: Args) -> list:
     return cfgs
 
 
+CUDA_DEFAULT_BLOCK_DIM = 256
+"""Block size of a CUDA launch that asks for none (or for <= 0), as Warp 1.19 resolves it."""
+
+
+@contextlib.contextmanager
+def recorded_block_dims():
+    """While open, every ``wp.launch`` / ``wp.launch_tiled`` call records, per Warp module, the block size a
+    CUDA launch of that call would use: yields {module name: (module, {block sizes})}."""
+    import warp as wp
+
+    seen: dict[str, tuple] = {}
+    launch, launch_tiled = wp.launch, wp.launch_tiled
+
+    def note(args: tuple, kwargs: dict) -> None:
+        kernel = kwargs["kernel"] if "kernel" in kwargs else args[0]
+        module = getattr(kernel, "module", None)
+        if module is not None:
+            asked = kwargs.get("block_dim")
+            size = asked if asked is not None and asked > 0 else CUDA_DEFAULT_BLOCK_DIM
+            seen.setdefault(module.name, (module, set()))[1].add(size)
+
+    def recording_launch(*args, **kwargs):
+        note(args, kwargs)
+        return launch(*args, **kwargs)
+
+    def recording_launch_tiled(*args, **kwargs):
+        note(args, kwargs)
+        return launch_tiled(*args, **kwargs)
+
+    wp.launch, wp.launch_tiled = recording_launch, recording_launch_tiled
+    try:
+        yield seen
+    finally:
+        wp.launch, wp.launch_tiled = launch, launch_tiled
+
+
 def run_modules(args: Args) -> list:
-    """Build and step each environment on CPU; the Warp modules that were loaded, in name order."""
+    """Build and step each environment on CPU; [(module, CUDA block sizes)] of every Warp module that was
+    loaded, in name order (a module launched only by Warp itself, not through ``wp.launch``, gets its own
+    default block size)."""
     import torch
     import warp as wp
 
     from newton_stairs.env.stairs_env import StairsEnv
 
-    for cfg in env_configs(args):
-        env = StairsEnv(cfg, "cpu")
-        env.reset(seed=0)
-        generator = torch.Generator().manual_seed(0)
-        for _ in range(args.steps):
-            env.step(torch.rand((env.num_envs, env.num_actions), generator=generator) * 2 - 1)
-    modules = wp._src.context.user_modules.values()
-    return sorted((m for m in modules if m.execs), key=lambda m: m.name)
+    with recorded_block_dims() as launched:
+        for cfg in env_configs(args):
+            env = StairsEnv(cfg, "cpu")
+            env.reset(seed=0)
+            generator = torch.Generator().manual_seed(0)
+            for _ in range(args.steps):
+                env.step(torch.rand((env.num_envs, env.num_actions), generator=generator) * 2 - 1)
+    modules = sorted((m for m in wp._src.context.user_modules.values() if m.execs), key=lambda m: m.name)
+    return [(m, sorted(launched[m.name][1]) if m.name in launched else [m.options["block_dim"]]) for m in modules]
 
 
 def compile_modules(modules, cache: Path, arch: int) -> tuple[int, int]:
-    """Compile each Warp module for ``arch`` into ``cache/<its identifier>/``, where a CUDA device of that
-    architecture looks it up (the identifier at the module's block size, as launches use); modules whose
-    CUBIN is there already are kept. Returns (compiled, kept)."""
-    import warp as wp
+    """Compile each (module, block sizes) for ``arch`` into ``cache/<identifier at that block size>/`` with
+    the binary and metadata names a CUDA device of that architecture looks up (``Module.load``'s); variants
+    whose CUBIN is there already are kept. Returns (compiled, kept), counted per block size."""
 
     compiled = kept = 0
-    for module in modules:
-        ident = module.get_module_identifier(module.options["block_dim"])
-        if list((cache / ident).glob(f"*.sm{arch}.cubin")):
-            kept += 1
-            continue
-        wp.compile_aot_module(module, arch=arch, module_dir=cache / ident)
-        compiled += 1
+    for module, block_dims in modules:
+        for block_dim in block_dims:
+            ident = module.get_module_identifier(block_dim)
+            if list((cache / ident).glob(f"*.sm{arch}.cubin")):
+                kept += 1
+                continue
+            module.get_module_hash(block_dim)  # resolves this variant's options, as Module.load does
+            options = module.resolved_options[block_dim]
+            # what wp.compile_aot_module does, at this block size instead of the module's default
+            module._compile(None, cache / ident, output_arch=arch, options=options)
+            compiled += 1
     return compiled, kept
 
 
@@ -133,8 +180,9 @@ def main(args: Args) -> None:
                     tar.add(path, arcname=str(path.relative_to(root)))
         partial.replace(args.out)
         print(
-            f"{len(modules)} modules ran on CPU: {compiled} compiled for sm{args.arch} in {seconds:.1f} s, "
-            f"{kept} already in the cache; wrote {args.out} ({args.out.stat().st_size / 2**20:.1f} MiB)"
+            f"{len(modules)} modules ran on CPU: {compiled} module variants (module x launch block size) "
+            f"compiled for sm{args.arch} in {seconds:.1f} s, {kept} already in the cache; "
+            f"wrote {args.out} ({args.out.stat().st_size / 2**20:.1f} MiB)"
         )
 
 
