@@ -6,12 +6,17 @@
 - ``compute_fall``: fallen if tilted beyond ``max_tilt`` (from projected gravity z), the base is lower than
   ``min_base_height`` above the terrain under it, or (optionally) a forbidden body touches anything.
   NaN policy: a non-finite pose counts as fallen (terminate rather than continue on garbage).
-- ``update_stair_progress``: latched flags per episode. ``climbed`` latches once the base x passes the last
-  riser x (+ margin) while upright; ``fell_after_climb`` latches once the robot is not upright (tilt or
-  height, as in ``compute_fall``) at any step after ``climbed``; ``success = climbed and not
-  fell_after_climb``, current at every step, so its value at the episode end is the seed's success
-  ("climbed the stair and maintained stable locomotion without falling during the remaining episode").
-  NaN policy: a non-finite pose is not upright (so it can never climb, and it falls after climbing).
+- ``update_stair_progress``: latched flags per episode. ``climbed`` latches once, while upright, the base x
+  passes the last riser x (+ margin) and every contact body (both wheels or feet) is over the top landing:
+  the height grid under it is at least its level's ``landing_z`` (half a riser below the landing). The
+  second test keeps out a robot that walks around the side of the staircase (ground under it) or stands
+  at the top riser and leans its base past it (feet still below); ``fell_after_climb`` latches once the
+  robot is not upright (tilt or height, as in ``compute_fall``) at any step after ``climbed``;
+  ``success = climbed and not fell_after_climb``, current at every step, so its value at the episode end
+  is the seed's success ("climbed the stair and maintained stable locomotion without falling during the
+  remaining episode").
+  NaN policy: a non-finite pose is not upright and a non-finite contact body is not over the landing (so
+  it can never climb, and it falls after climbing).
 - Cost of transport, prior-knowledge seed eq. 10: ``COT = int_t0^t1 sum_i tau_i qd_i dt / (m g (x1 - x0))``.
   ``accumulate_joint_energy`` integrates per step the signed joint power (eq. 10 as written: negative,
   regenerative work cancels positive work) and the positive-work variant sum_i max(tau_i qd_i, 0) (no
@@ -31,6 +36,7 @@ import warp as wp
 
 from ._checks import check_array, check_finite, check_mask, check_optional_array, check_positive
 from ._math import pose_is_upright, world_is_active
+from .height_scan import HeightGrid, grid_height
 
 
 @wp.kernel(enable_backward=False)
@@ -98,11 +104,39 @@ def compute_fall_kernel(
     fallen[world] = wp.where(down, 1, 0)
 
 
+@wp.func
+def bodies_over_landing(
+    body_q: wp.array2d[wp.transform],
+    world: int,
+    contact_bodies: wp.array[wp.int32],
+    offset: wp.vec3,
+    heights: wp.array2d[float],
+    grid_origin: wp.vec2,
+    cell_size: float,
+    landing_z: float,
+) -> bool:
+    """True if the terrain under every contact body of ``world`` is at least ``landing_z`` (world frame)."""
+    for k in range(contact_bodies.shape[0]):
+        p = wp.transform_get_translation(body_q[world, contact_bodies[k]]) + offset
+        # ">=" comparison: a NaN position (NaN height) is never over the landing
+        if not (grid_height(heights, grid_origin, cell_size, p[0], p[1]) - offset[2] >= landing_z):
+            return False
+    return True
+
+
 @wp.kernel(enable_backward=False)
 def update_stair_progress_kernel(
     base_pose: wp.array[wp.transform],
     terrain_z: wp.array[float],
     last_riser_x: wp.array[float],
+    body_q: wp.array2d[wp.transform],
+    contact_bodies: wp.array[wp.int32],
+    grid_offset: wp.array[wp.vec3],
+    heights: wp.array2d[float],
+    grid_origin: wp.vec2,
+    cell_size: float,
+    level: wp.array[wp.int32],
+    level_landing_z: wp.array[float],
     climb_margin: float,
     cos_max_tilt: float,
     min_base_height: float,
@@ -117,6 +151,11 @@ def update_stair_progress_kernel(
     Launch with dim=(world_count,).
     base_pose: world frame, (world_count,). terrain_z: [m], world frame, (world_count,).
     last_riser_x: [m], world-frame x of the world's last riser, (world_count,). climb_margin: [m] past it.
+    body_q: world-frame body poses, (world_count, bodies per world). contact_bodies: per-world body indices
+    of the wheels / feet, (contact_count,). grid_offset, heights, grid_origin, cell_size: the height grid
+    (``height_scan.sample_terrain_height_kernel``'s). level: terrain level per world, (world_count,),
+    clamped to the table. level_landing_z: [m], world frame, (level_count,): the lowest terrain height that
+    is the level's top landing.
     cos_max_tilt, min_base_height: upright test as ``compute_fall_kernel``.
     climbed, fell_after_climb, success: (world_count,) int32 flags.
     """
@@ -130,7 +169,11 @@ def update_stair_progress_kernel(
         fell_after_climb[world] = 1
     # ">=" comparison: a NaN position never counts as past the riser.
     if not was_climbed and upright and wp.transform_get_translation(pose)[0] >= last_riser_x[world] + climb_margin:
-        climbed[world] = 1
+        landing_z = level_landing_z[wp.clamp(level[world], 0, level_landing_z.shape[0] - 1)]
+        if bodies_over_landing(
+            body_q, world, contact_bodies, grid_offset[world], heights, grid_origin, cell_size, landing_z
+        ):
+            climbed[world] = 1
     success[world] = wp.where(climbed[world] != 0 and fell_after_climb[world] == 0, 1, 0)
 
 
@@ -314,6 +357,12 @@ def update_stair_progress(
     base_pose: wp.array,
     terrain_z: wp.array,
     last_riser_x: wp.array,
+    body_q: wp.array2d,
+    contact_bodies: wp.array,
+    grid_offset: wp.array,
+    grid: HeightGrid,
+    level: wp.array,
+    level_landing_z: wp.array,
     climbed: wp.array,
     fell_after_climb: wp.array,
     success: wp.array,
@@ -325,13 +374,33 @@ def update_stair_progress(
 ) -> None:
     """Advance the latched ``climbed`` / ``fell_after_climb`` flags and write ``success``, once per step.
 
-    last_riser_x: ``wp.array[float]`` (world_count,) [m], world frame. climb_margin: [m] past the riser
-    that the base x must reach. max_tilt [rad], min_base_height [m]: the upright test. Flags:
-    ``wp.array[wp.int32]`` (world_count,), cleared by ``reset_episode_metrics``.
+    last_riser_x: ``wp.array[float]`` (world_count,) [m], world frame. body_q: ``wp.array2d[wp.transform]``
+    (world_count, bodies per world), world frame (a reshape of the state's ``body_q``). contact_bodies:
+    ``wp.array[wp.int32]`` (contact_count >= 1,), indices into a world's bodies (wheels or feet), each in
+    [0, bodies per world) (not checked: reading them back would sync the device every step).
+    grid_offset: ``wp.array[wp.vec3]`` (world_count,) [m] and ``grid``: the terrain height grid, as
+    ``height_scan.compute_terrain_height``. level: ``wp.array[wp.int32]`` (world_count,), each world's terrain
+    level. level_landing_z: ``wp.array[float]`` (level_count >= 1,) [m], world frame: every contact body must
+    be over terrain at least this high (``LevelTables.landing_z``). climb_margin: [m] past the riser that the
+    base x must reach. max_tilt [rad], min_base_height [m]: the upright test. Flags: ``wp.array[wp.int32]``
+    (world_count,), cleared by ``reset_episode_metrics``.
     """
     world_count, device = _world_count(base_pose)
     check_array("terrain_z", terrain_z, wp.float32, (world_count,), device)
     check_array("last_riser_x", last_riser_x, wp.float32, (world_count,), device)
+    check_array("body_q", body_q, wp.transform, (world_count, None), device)
+    # the index values are not read back here (a device sync every step); the env derives them from labels
+    (contact_count,) = check_array("contact_bodies", contact_bodies, wp.int32, (None,), device)
+    if contact_count == 0:
+        raise ValueError("contact_bodies: expected at least one body index (the wheels or feet), got none")
+    check_array("grid_offset", grid_offset, wp.vec3, (world_count,), device)
+    if not isinstance(grid, HeightGrid):
+        raise ValueError(f"grid: expected a HeightGrid, got {type(grid).__name__}")
+    check_array("heights", grid.heights, wp.float32, grid.heights.shape, device)
+    check_array("level", level, wp.int32, (world_count,), device)
+    (level_count,) = check_array("level_landing_z", level_landing_z, wp.float32, (None,), device)
+    if level_count == 0:
+        raise ValueError("level_landing_z: expected at least one level, got none")
     for name, array in (("climbed", climbed), ("fell_after_climb", fell_after_climb), ("success", success)):
         check_array(name, array, wp.int32, (world_count,), device)
     check_mask(mask, world_count, device)
@@ -343,7 +412,23 @@ def update_stair_progress(
     wp.launch(
         update_stair_progress_kernel,
         dim=world_count,
-        inputs=[base_pose, terrain_z, last_riser_x, climb_margin, cos_max_tilt, min_base_height, mask],
+        inputs=[
+            base_pose,
+            terrain_z,
+            last_riser_x,
+            body_q,
+            contact_bodies,
+            grid_offset,
+            grid.heights,
+            wp.vec2(*grid.origin),
+            float(grid.cell_size),
+            level,
+            level_landing_z,
+            climb_margin,
+            cos_max_tilt,
+            min_base_height,
+            mask,
+        ],
         outputs=[climbed, fell_after_climb, success],
         device=device,
     )

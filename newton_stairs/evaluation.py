@@ -160,29 +160,36 @@ def classify_episode(
     upright_trace: Sequence[bool],
     last_riser_x: float,
     *,
+    on_landing_trace: Sequence[bool] | None = None,
     climb_margin: float = 0.0,
     terminated_at: int | None = None,
 ) -> EpisodeOutcome:
     """The success rule on one episode's per-step trace: the NumPy reference of the env's latched flags.
 
     x_trace: base x after each control step [m], world frame. upright_trace: the upright test after each
-    step (tilt and base height, ``pose_is_upright``). The episode ends at the first step that is not upright
+    step (tilt and base height, ``pose_is_upright``). on_landing_trace: after each step, whether every wheel
+    or foot is over the top landing (None: at every step). The episode ends at the first step that is not upright
     (a fall terminates it), at ``terminated_at`` (0-based step of a termination the pose does not show: a
     base or thigh contact), or at the end of the trace (its time-out). ``climbed`` latches at the first
-    upright step with ``x >= last_riser_x + climb_margin``, as ``update_stair_progress_kernel`` does (a
-    NaN x never counts). Success = climbed and not fell.
+    upright step with ``x >= last_riser_x + climb_margin`` and every wheel or foot over the landing, as
+    ``update_stair_progress_kernel`` does (a NaN x never counts; a base past the riser beside the stairs, or
+    leaning over the top riser with the feet below it, does not). Success = climbed and not fell.
     """
     x = np.asarray(x_trace, dtype=np.float64)
     upright = np.asarray(upright_trace, dtype=bool)
-    if x.ndim != 1 or x.shape != upright.shape or x.size == 0:
-        raise ValueError(f"x_trace and upright_trace must be equal-length 1-D traces, got {x.shape}, {upright.shape}")
+    landing = np.ones(x.shape, bool) if on_landing_trace is None else np.asarray(on_landing_trace, dtype=bool)
+    if x.ndim != 1 or x.shape != upright.shape or x.shape != landing.shape or x.size == 0:
+        raise ValueError(
+            "x_trace, upright_trace and on_landing_trace must be equal-length 1-D traces, got "
+            f"{x.shape}, {upright.shape}, {landing.shape}"
+        )
     if terminated_at is not None and not 0 <= terminated_at < x.size:
         raise ValueError(f"terminated_at must index the trace (0..{x.size - 1}), got {terminated_at}")
     climb_step = None
     for t in range(x.size):
         if not upright[t]:
             return EpisodeOutcome(False, climb_step is not None, True, climb_step, t + 1)
-        if climb_step is None and x[t] >= last_riser_x + climb_margin:
+        if climb_step is None and x[t] >= last_riser_x + climb_margin and landing[t]:
             climb_step = t + 1
         if t == terminated_at:
             return EpisodeOutcome(False, climb_step is not None, True, climb_step, t + 1)

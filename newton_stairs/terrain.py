@@ -38,6 +38,9 @@ class LevelTables:
     """(levels, boxes, 3) box half extents [m]."""
     last_riser_x: np.ndarray
     """(levels,) world x of the last riser [m]."""
+    landing_z: np.ndarray
+    """(levels,) terrain height [m] from which a point is over the top landing: half a riser below it (the
+    landing is the highest terrain of a level; the tread below it is a whole riser lower)."""
     grid_offset: np.ndarray
     """(levels, 3) world -> grid frame offset of each level's lane [m]."""
 
@@ -95,9 +98,10 @@ class StairTerrain:
                 pose[i, b, :3] = ((x0 + x1) / 2, 0.0, top / 2)
                 scale[i, b] = ((x1 - x0) / 2, p.width / 2, top / 2)
         last_riser = np.array([p.last_riser_x for p in self.levels], dtype=np.float32)
+        landing = np.array([p.top_height - p.riser_height / 2 for p in self.levels], dtype=np.float32)
         offset = np.zeros((levels, 3), dtype=np.float32)
         offset[:, 1] = (np.arange(levels) + 0.5) * self.lane_width  # world y = 0 -> centre of the lane
-        return LevelTables(pose, scale, last_riser, offset)
+        return LevelTables(pose, scale, last_riser, landing, offset)
 
     def _height_grid(self) -> tuple[np.ndarray, tuple[float, float]]:
         """(x_cells, levels * y_cells) float32 heights and the grid origin (x, y) of cell [0, 0]."""

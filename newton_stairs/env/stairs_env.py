@@ -30,6 +30,7 @@ Observation groups (dimensions follow from the config):
 from __future__ import annotations
 
 import dataclasses
+import fnmatch
 
 import numpy as np
 from rsl_rl.env import VecEnv
@@ -179,7 +180,9 @@ class StairsEnv(VecEnv):
         self.level_box_scale = wp.array(tables.box_scale, dtype=wp.vec3, device=d)
         self.level_grid_offset = wp.array(tables.grid_offset, dtype=wp.vec3, device=d)
         self.level_last_riser_x = f32(tables.last_riser_x)
+        self.level_landing_z = f32(tables.landing_z)
         self.box_shape = i32(self._stair_box_shapes())
+        self.contact_bodies = i32(self._contact_bodies())
         self.grid = HeightGrid(wp.array(self.terrain.heights, dtype=wp.float32, device=d), self.terrain.grid_origin,
                                cfg.terrain.cell_size)  # fmt: skip
         self.num_levels = levels
@@ -191,7 +194,8 @@ class StairsEnv(VecEnv):
         state = self.scene.state_0
         self.q2d = state.joint_q.reshape((n, self.coords))
         self.qd2d = state.joint_qd.reshape((n, self.dofs))
-        self.base_pose = state.body_q.reshape((n, self.bodies))[:, 0]
+        self.body_q2d = state.body_q.reshape((n, self.bodies))
+        self.base_pose = self.body_q2d[:, 0]
         self.base_vel = state.body_qd.reshape((n, self.bodies))[:, 0]
         # the free joint's (linear, angular) velocity as spatial vectors: pushes write it in place
         self.base_joint_vel = wp.array(
@@ -374,7 +378,8 @@ class StairsEnv(VecEnv):
             self.joint_torque, self.joint_vel, self.energy_signed, self.energy_positive, dt=self.dt
         )
         metrics.update_stair_progress(
-            self.base_pose, self.terrain_z, self.last_riser_x, self.climbed, self.fell_after_climb, self.success,
+            self.base_pose, self.terrain_z, self.last_riser_x, self.body_q2d, self.contact_bodies, self.grid_offset,
+            self.grid, self.level, self.level_landing_z, self.climbed, self.fell_after_climb, self.success,
             max_tilt=t.max_tilt, min_base_height=min_height,
         )  # fmt: skip
         metrics.compute_fall(
@@ -518,6 +523,16 @@ class StairsEnv(VecEnv):
     # =============================================================================================
     # set-up helpers
     # =============================================================================================
+    def _contact_bodies(self) -> list[int]:
+        """Per-world indices of the bodies whose contacts the scene senses (wheels or feet, left first): the
+        stair success test needs all of them over the top landing."""
+        from newton_stairs.scene import CONTACT_SHAPES
+
+        pattern = CONTACT_SHAPES[self.robot.kind].split("/")[0]
+        found = [i for i, label in enumerate(self.robot.body_labels) if fnmatch.fnmatch(label.split("/")[-1], pattern)]
+        check(len(found) == 2, "robot", f"needs two bodies named {pattern} (wheels or feet), found {len(found)}")
+        return found
+
     def _stair_box_shapes(self) -> np.ndarray:
         """(world_count, boxes) global shape index of each world's step boxes, in segment order."""
         model = self.scene.model

@@ -147,6 +147,21 @@ def test_never_reaching_the_top_is_a_failure():
     assert not classify_episode([RISER_X + 0.05] * 3, [True] * 3, RISER_X, climb_margin=0.1).climbed
 
 
+def test_base_past_the_riser_without_the_feet_on_the_landing_is_not_a_climb():
+    # walking around the side of the stairs, or leaning the base over the top riser with the feet below it:
+    # the base x passes the riser, but no wheel or foot is over the landing
+    x = ramp(0.0, RISER_X + 1.0)
+    beside = classify_episode(x, np.ones(STEPS, bool), RISER_X, on_landing_trace=np.zeros(STEPS, bool))
+    assert not (beside.climbed or beside.success or beside.fell) and beside.climb_step is None
+    # the feet reach the landing some steps after the base passed the riser: the climb latches then
+    landing = np.zeros(STEPS, bool)
+    landing[30:] = True
+    late = classify_episode(x, np.ones(STEPS, bool), RISER_X, on_landing_trace=landing)
+    assert late.success and late.climb_step == max(31, int(np.argmax(x >= RISER_X)) + 1)
+    with pytest.raises(ValueError, match="equal-length"):
+        classify_episode(x, np.ones(STEPS, bool), RISER_X, on_landing_trace=[True])
+
+
 # --------------------------------------------------------------------------------------------------
 # configuration and episode accounting
 # --------------------------------------------------------------------------------------------------
@@ -215,49 +230,51 @@ def test_bisection_on_a_noisy_monotone_curve():
 # --------------------------------------------------------------------------------------------------
 
 
-def _teleport(env, world, x, tilt=0.0):
+def _teleport(env, world, x, tilt=0.0, y=0.0):
     import warp as wp
 
     q = wp.to_torch(env.scene.state_0.joint_q).view(env.num_envs, -1)
     qd = wp.to_torch(env.scene.state_0.joint_qd).view(env.num_envs, -1)
-    height = env.terrain.height_at(int(env.level.numpy()[world]), x)
+    height = env.terrain.height_at(int(env.level.numpy()[world]), x, y)
     q[world, 0] = x
+    q[world, 1] = y
     q[world, 2] = height + env.robot.standing_base_height + 0.01 + (0.3 if tilt else 0.0)
     q[world, 3:7] = torch.tensor([math.sin(tilt / 2), 0.0, 0.0, math.cos(tilt / 2)])  # roll, xyzw
     qd[world, :] = 0.0
 
 
 @pytest.mark.slow
-def test_env_latched_flags_classify_the_three_scenarios():
+def test_env_latched_flags_classify_the_scenarios():
     from newton_stairs.env import StairsEnv
 
     cfg = dataclasses.replace(
         wheeled_stairs(),
-        num_envs=4,
+        num_envs=5,
         episode_length_s=0.5,
         terrain=TerrainCfg(riser_heights=(0.10,), curriculum=False),
     )
     env = StairsEnv(cfg, "cpu")
-    reset_all_worlds(env, np.zeros(4), seed=0)
+    reset_all_worlds(env, np.zeros(5), seed=0)
     landing = float(env.last_riser_x.numpy()[0]) + 0.6
     _teleport(env, 0, landing)  # climbs (on the landing) and stays up: success
     _teleport(env, 1, landing)  # climbs, then tips over: failure
     _teleport(env, 3, 0.0, tilt=1.5)  # falls before the stairs: failure; world 2 never reaches them: failure
-    recorder = EpisodeRecorder(env, np.ones(4, dtype=np.int64))
+    _teleport(env, 4, landing, y=1.2)  # past the riser beside the stairs (walked around them): failure
+    recorder = EpisodeRecorder(env, np.ones(5, dtype=np.int64))
     for step in range(env.max_episode_length):
         if step == 10:
             _teleport(env, 1, landing, tilt=1.5)
-        _, _, dones, _ = env.step(torch.zeros(4, env.num_actions))
+        _, _, dones, _ = env.step(torch.zeros(5, env.num_actions))
         recorder.record(dones)
     assert recorder.finished
     t = recorder.table()
     order = np.argsort(t["world"])
     table = {k: v[order] for k, v in t.items()}
-    assert table["success"].tolist() == [True, False, False, False]
-    assert table["climbed"].tolist() == [True, True, False, False]
-    assert table["fell"].tolist() == [False, True, False, True]
+    assert table["success"].tolist() == [True, False, False, False, False]
+    assert table["climbed"].tolist() == [True, True, False, False, False]
+    assert table["fell"].tolist() == [False, True, False, True, False]
     assert table["time_to_climb"][0] == pytest.approx(env.dt) and np.isnan(table["time_to_climb"][2:]).all()
-    assert table["length"][[0, 2]] == pytest.approx([cfg.episode_length_s] * 2)
+    assert table["length"][[0, 2, 4]] == pytest.approx([cfg.episode_length_s] * 3)
     assert table["length"][1] == pytest.approx(11 * env.dt) and table["length"][3] == pytest.approx(env.dt)
     # cost of transport up to the climb: only the climbing episodes have one; positive work is >= 0 and
     # at least the signed work

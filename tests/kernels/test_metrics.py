@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import warp as wp
 
+from newton_stairs.kernels.height_scan import HeightGrid
 from newton_stairs.kernels.metrics import (
     accumulate_joint_energy,
     compute_cost_of_transport,
@@ -38,6 +39,67 @@ def reference_upright(npref, pose, terrain_z):
     gravity_b = npref.rotate_inv(pose[:, 3:], np.tile([0.0, 0.0, -1.0], (len(pose), 1)))
     height = pose[:, 2].astype(np.float64) - terrain_z
     return (-gravity_b[:, 2] >= math.cos(MAX_TILT)) & (height >= MIN_HEIGHT)
+
+
+# A two-level height grid (5 cm cells; lane of level L at grid y in [2L, 2L + 2), world y = 0 at its centre):
+# ground 0, a tread of 0.15 m at grid x in [1.5, 2.0), the top landing of 0.30 m from x = 2.0 (the last
+# riser) to 3.0, on |world y| < 0.5; level 1 is the same 10 cm lower.
+CELL = 0.05
+GRID_ORIGIN = (0.0, 0.0)
+LANDING_Z = np.array([0.225, 0.125], np.float32)  # half a riser below each level's landing
+BODIES = 4  # per world: base, left foot, right foot, a body the test never names
+FEET = (1, 2)
+
+
+def stair_heights() -> np.ndarray:
+    centre = (np.arange(80) + 0.5) * CELL
+    profile = np.select([(centre >= 1.5) & (centre < 2.0), (centre >= 2.0) & (centre < 3.0)], [0.15, 0.30], 0.0)
+    heights = np.zeros((80, 80), np.float32)
+    for level in (0, 1):
+        lane = np.abs(centre - (2 * level + 1)) < 0.5
+        heights[:, lane] = (profile - 0.1 * level * (profile > 0))[:, None]
+    return heights
+
+
+def grid_on(device) -> HeightGrid:
+    return HeightGrid(wp.array(stair_heights(), dtype=float, device=device), GRID_ORIGIN, CELL)
+
+
+def reference_over_landing(feet_xy: np.ndarray, level: np.ndarray) -> np.ndarray:
+    """(worlds, feet, 2) world-frame foot xy -> every foot over its level's landing (NaN: not)."""
+    heights = stair_heights()
+    f = np.float32  # the kernel's float32 arithmetic, so that a point near a cell edge resolves alike
+    gx = feet_xy[..., 0].astype(f)
+    gy = feet_xy[..., 1].astype(f) + (2 * level + 1)[:, None].astype(f)  # world -> grid: the level's lane
+    with np.errstate(invalid="ignore"):
+        i = np.clip(np.floor(gx / f(CELL) + f(1e-3)), 0, 79)
+        j = np.clip(np.floor(gy / f(CELL) + f(1e-3)), 0, 79)
+        finite = np.isfinite(gx) & np.isfinite(gy)
+        z = np.where(finite, heights[np.nan_to_num(i).astype(int), np.nan_to_num(j).astype(int)], np.nan)
+        return (z >= LANDING_Z[level][:, None]).all(axis=1)
+
+
+def landing_args(device, feet_xy, level, feet_z=0.35):
+    """The body_q, contact_bodies, grid_offset, grid, level and level_landing_z arguments for feet at feet_xy."""
+    feet_xy = np.asarray(feet_xy, np.float32)
+    level = np.asarray(level, np.int32)
+    n = len(level)
+    body_q = np.zeros((n, BODIES, 7), np.float32)
+    body_q[..., 6] = 1.0
+    body_q[:, 3, :3] = np.nan  # an unnamed body: never read
+    for k, b in enumerate(FEET):
+        body_q[:, b, :2] = feet_xy[:, k]
+        body_q[:, b, 2] = feet_z
+    offset = np.zeros((n, 3), np.float32)
+    offset[:, 1] = 2 * level + 1
+    return (
+        wp.array(body_q, dtype=wp.transform, device=device),
+        i32(FEET, device),
+        wp.array(offset, dtype=wp.vec3, device=device),
+        grid_on(device),
+        i32(level, device),
+        f32(LANDING_Z, device),
+    )
 
 
 @pytest.mark.parametrize("world_count", WORLD_COUNTS)
@@ -131,11 +193,16 @@ def test_stair_progress_matches_reference(device, npref, world_count, world_mask
     climbed0 = (rng.random(world_count) < 0.5).astype(np.int32)
     fell0 = ((rng.random(world_count) < 0.3) & (climbed0 == 1)).astype(np.int32)
     mask_np, mask = world_mask(world_count, device)
+    # feet anywhere from the ground before the tread to beside the landing, a few of them NaN
+    feet = np.stack([rng.uniform(1.0, 3.5, (world_count, 2)), rng.uniform(-0.9, 0.9, (world_count, 2))], -1)
+    feet[rng.random((world_count, 2)) < 0.05] = np.nan
+    level = rng.integers(0, 2, world_count)
     climbed, fell, success = i32(climbed0, device), i32(fell0, device), i32(np.full(world_count, -7), device)
     update_stair_progress(
         poses_on(device, pose),
         f32(terrain_z, device),
         f32(riser_x, device),
+        *landing_args(device, feet, level),
         climbed,
         fell,
         success,
@@ -145,8 +212,10 @@ def test_stair_progress_matches_reference(device, npref, world_count, world_mask
         mask=mask,
     )
     upright = reference_upright(npref, pose, terrain_z)
+    over_landing = reference_over_landing(feet, level)
+    assert 0 < over_landing.sum() < world_count or world_count == 1  # both outcomes are exercised
     want_fell = fell0 | ((climbed0 == 1) & ~upright)
-    want_climbed = climbed0 | (upright & (pose[:, 0] >= riser_x + np.float32(0.1)))
+    want_climbed = climbed0 | (upright & (pose[:, 0] >= riser_x + np.float32(0.1)) & over_landing)
     want_success = want_climbed & (want_fell == 0)
     a = mask_np != 0
     np.testing.assert_array_equal(climbed.numpy()[a], want_climbed[a])
@@ -172,10 +241,12 @@ def test_stair_success_episode(device, npref):
     history = []
     for step, x in enumerate(xs):
         pose = np.array([[x, 0, 0.5, *rot[w][step]] for w in range(3)], np.float32)
+        feet = np.array([[[x - 0.05, -0.1], [x + 0.05, 0.1]]] * 3, np.float32)  # under the base
         update_stair_progress(
             poses_on(device, pose),
             f32(np.zeros(3), device),
             f32(np.full(3, 2.0), device),
+            *landing_args(device, feet, [0, 0, 0]),
             climbed,
             fell,
             success,
@@ -199,6 +270,42 @@ def test_stair_success_episode(device, npref):
     np.testing.assert_array_equal(fell.numpy(), [0, 0, 0])  # world 2 never fell after climbing
 
 
+def test_base_past_the_riser_climbs_only_with_every_foot_on_the_landing(device, npref):
+    """Base upright at x = 2.1 m, past the last riser (x = 2.0) in every world; the feet decide:
+
+    0: both on the landing -> climbed. 1: walked around the side of the stairs, feet on the ground beside
+    them -> not. 2: leans its base over the top riser, feet on the tread below -> not. 3: one foot up, one
+    below -> not. 4: level 1 (its landing 10 cm lower), both on it -> climbed. 5: level 1, on its tread ->
+    not. 6: one foot NaN -> not.
+    """
+    feet = [
+        [[2.05, -0.1], [2.15, 0.1]],
+        [[2.05, 0.7], [2.15, 0.8]],
+        [[1.85, -0.1], [1.9, 0.1]],
+        [[1.9, -0.1], [2.1, 0.1]],
+        [[2.05, -0.1], [2.15, 0.1]],
+        [[1.8, -0.1], [1.9, 0.1]],
+        [[2.05, -0.1], [np.nan, np.nan]],
+    ]
+    level = [0, 0, 0, 0, 1, 1, 0]
+    pose = np.array([[2.1, 0.0, 0.9, *npref.quat_from_rpy(0, 0, 0)[0]]] * 7, np.float32)
+    climbed, fell, success = (i32(np.zeros(7), device) for _ in range(3))
+    update_stair_progress(
+        poses_on(device, pose),
+        f32(np.full(7, 0.3), device),
+        f32(np.full(7, 2.0), device),
+        *landing_args(device, feet, level),
+        climbed,
+        fell,
+        success,
+        max_tilt=MAX_TILT,
+        min_base_height=MIN_HEIGHT,
+    )
+    np.testing.assert_array_equal(climbed.numpy(), [1, 0, 0, 0, 1, 0, 0])
+    np.testing.assert_array_equal(success.numpy(), [1, 0, 0, 0, 1, 0, 0])
+    np.testing.assert_array_equal(reference_over_landing(np.array(feet), np.array(level)), climbed.numpy() == 1)
+
+
 def test_nan_pose_never_climbs_and_fails_after_climb(device):
     pose = np.full((2, 7), np.nan, np.float32)
     climbed, fell, success = i32([0, 1], device), i32([0, 0], device), i32([0, 1], device)
@@ -206,6 +313,7 @@ def test_nan_pose_never_climbs_and_fails_after_climb(device):
         poses_on(device, pose),
         f32([0, 0], device),
         f32([-10, -10], device),
+        *landing_args(device, [[[2.5, 0.0], [2.5, 0.1]]] * 2, [0, 0]),
         climbed,
         fell,
         success,
@@ -321,12 +429,26 @@ def test_launcher_validation(device):
             min_base_height=0.2,
             forbidden_forces=wp.zeros((7, 2), dtype=float, device=device),
         )
+    landing = landing_args(device, np.full((7, 2, 2), 2.5), np.zeros(7))
     with pytest.raises(ValueError, match=r"^last_riser_x: expected shape \(7,\), got \(3,\)"):
         update_stair_progress(
-            pose, z7, wp.zeros(3, dtype=float, device=device), *flags, max_tilt=1.0, min_base_height=0.2
+            pose, z7, wp.zeros(3, dtype=float, device=device), *landing, *flags, max_tilt=1.0, min_base_height=0.2
         )
     with pytest.raises(ValueError, match="^success: expected dtype int32"):
-        update_stair_progress(pose, z7, z7, *flags[:2], z7, max_tilt=1.0, min_base_height=0.2)
+        update_stair_progress(pose, z7, z7, *landing, *flags[:2], z7, max_tilt=1.0, min_base_height=0.2)
+    bad = [
+        (0, wp.zeros(7, dtype=wp.transform, device=device), r"^body_q: expected shape \(7, \*\), got \(7,\)"),
+        (1, wp.zeros(0, dtype=wp.int32, device=device), "^contact_bodies: expected at least one body index"),
+        (2, wp.zeros(6, dtype=wp.vec3, device=device), r"^grid_offset: expected shape \(7,\)"),
+        (3, stair_heights(), "^grid: expected a HeightGrid"),
+        (4, wp.zeros(7, dtype=float, device=device), "^level: expected dtype int32"),
+        (5, wp.zeros(0, dtype=float, device=device), "^level_landing_z: expected at least one level"),
+    ]
+    for index, value, message in bad:
+        args = list(landing)
+        args[index] = value
+        with pytest.raises(ValueError, match=message):
+            update_stair_progress(pose, z7, z7, *args, *flags, max_tilt=1.0, min_base_height=0.2)
     with pytest.raises(ValueError, match="^dt: must be > 0"):
         accumulate_joint_energy(
             wp.zeros((7, 2), dtype=float, device=device),
