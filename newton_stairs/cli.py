@@ -255,8 +255,9 @@ def eval_cmd(
 ) -> int:
     """Evaluates policies at fixed riser heights: success rate with a Wilson 95 % interval, falls, time to climb.
 
-    Writes eval.json, eval.md and eval.png into --out. Success: climbed past the last riser and no fall
-    until the episode's time-out (contact-guided seed). With --gate-trace-height also gates.json and gates.png.
+    Writes eval.json, eval.md and eval.png into --out. Success: climbed onto the top landing (base past the
+    last riser, every wheel or foot on the landing) and no fall until the episode's time-out (contact-guided
+    seed). With --gate-trace-height also gates.json and gates.png.
 
     Args:
         checkpoint: Policy file, repeatable: rsl-rl model_<it>.pt of a run folder or exported TorchScript policy.pt.

@@ -4,8 +4,9 @@ Success (contact-guided seed): "a trial was regarded as successful when the robo
 maintained stable locomotion without falling during the remaining episode". One trial is one episode,
 which runs until its time-out or its termination:
 
-- climbed: the base passed the last riser while upright (the env's latched ``climbed`` flag,
-  ``kernels/metrics.py``);
+- climbed: the base passed the last riser while upright with every wheel or foot over the top landing (the
+  env's latched ``climbed`` flag, ``kernels/metrics.py``; until 2026-12-16 the base alone decided, which
+  counted robots that walked around the side of the stairs or leaned over the top riser);
 - success: climbed, and the episode ended by its time-out. A fall terminates the episode, so a fall before
   or after climbing is a failure, and so is an episode that never reaches the top of the stairs;
 - fell: terminated before the time-out (tilt, base height, base or thigh contact); a world whose state
@@ -1045,7 +1046,8 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
         f"{s.get('episodes_per_height')} episodes per height and policy, {s.get('episode_length_s')} s each, "
         f"forward command {s.get('lin_vel_x_range')} m/s, {s.get('num_steps')} riser(s) with "
         f"{s.get('tread_depth')} m treads, seed {s.get('seed')}, {s.get('num_envs')} worlds on {s.get('device')}. "
-        "Success: climbed past the last riser and no fall until the time-out.",
+        "Success: climbed onto the top landing (base past the last riser, every wheel or foot on the landing) "
+        "and no fall until the time-out.",
         "",
         "## Success rate [%] (Wilson 95 % interval)",
         "",
