@@ -1,0 +1,43 @@
+"""tools/climb_probe.py: the base and feet of each world at the step its ``climbed`` flag latches."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from newton_stairs.config import REPO_ROOT
+
+SHIPPED = REPO_ROOT / "policies" / "wheeled-ppo" / "policy.pt"
+
+
+@pytest.mark.slow
+def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path, capsys):
+    tool = load_tool("climb_probe")
+    out = tmp_path / "probe.json"
+    tool.main(tool.Args(checkpoint=SHIPPED, riser_height=0.05, worlds=2, max_steps=3, json=out))
+    report = json.loads(out.read_text())
+    assert report["worlds"] == 2 and report["control_steps"] == 3 and report["riser_height"] == 0.05
+    assert report["top_height"] == pytest.approx(5 * 0.05) and report["stair_half_width"] == pytest.approx(0.75)
+    # three steps from the spawn, 1.5 m before the first riser: nobody is on the landing yet
+    assert report["latched"] == []
+    assert "climbed latched in 0 of 2 worlds" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("flags", "field"),
+    [
+        (["--checkpoint", "missing.pt"], "--checkpoint"),
+        (["--checkpoint", str(SHIPPED), "--riser-height", "0.6"], "--riser-height"),
+        (["--checkpoint", str(SHIPPED), "--worlds", "0"], "--worlds"),
+    ],
+)
+def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path):
+    result = subprocess.run(
+        [sys.executable, str(REPO_ROOT / "tools" / "climb_probe.py"), *flags],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines()[-1].startswith(f"error: {field}:"), result.stderr

@@ -1,0 +1,128 @@
+"""Where is each robot when its episode's ``climbed`` flag latches? A check of the success rule on a policy.
+
+    python tools/climb_probe.py --checkpoint runs/gpu/prior-knowledge/px0.75/model_1099.pt \
+        --riser-height 0.15 --worlds 64 --num-steps 1 --json probe.json
+
+Runs one episode per world (the evaluation's env: one staircase of ``--riser-height``, no curricula) and, at
+the control step a world's flag latches, records its base (x past the last riser, y, z, the terrain height
+under it) and the position of each wheel or foot. A base far to the side (|y| beyond half the stair width)
+or feet below the top mean the rule counted a robot that did not climb. Prints one line per latch and the
+count; ``--json`` writes them. Exit 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import fnmatch
+import json
+import sys
+from pathlib import Path
+
+import tyro
+
+from newton_stairs.config import RISER_HEIGHT_RANGE, ConfigError, check, check_length
+
+
+@dataclasses.dataclass(frozen=True)
+class Args:
+    checkpoint: Path
+    """rsl-rl model_<it>.pt of a run folder, or an exported TorchScript policy.pt beside its config.json."""
+    riser_height: float = 0.15
+    """Riser height [m] of the staircase."""
+    worlds: int = 64
+    """Worlds, one episode each."""
+    num_steps: int | None = None
+    """Risers; default the task's; 1 = single step."""
+    max_steps: int | None = None
+    """Control steps to run at most; default the episode length."""
+    json: Path | None = None
+    """Also write the latches as JSON here."""
+
+
+def probe(args: Args) -> dict:
+    import numpy as np
+    import torch
+
+    from newton_stairs.env import StairsEnv
+    from newton_stairs.evaluation import EvalCfg, checkpoint_spec, eval_env_cfg, load_policy
+    from newton_stairs.scene import CONTACT_SHAPES
+
+    spec = checkpoint_spec(args.checkpoint)
+    cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
+    env = StairsEnv(dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds), "cpu")
+    policy = load_policy(spec.checkpoint, env)
+    # the wheels / feet, found as the env finds them, but here, so the probe also runs against an env of a
+    # commit before the env had them (e.g. bbc84e6, the rule without the feet)
+    pattern = CONTACT_SHAPES[env.robot.kind].split("/")[0]
+    feet = [i for i, label in enumerate(env.robot.body_labels) if fnmatch.fnmatch(label.split("/")[-1], pattern)]
+    env.reset(np.zeros(args.worlds, dtype=np.int32), 0)
+    level = env.terrain.levels[0]
+    riser_x = env.last_riser_x.numpy()
+    latched, ended = np.zeros(args.worlds, bool), np.zeros(args.worlds, bool)
+    rows = []
+    steps = env.max_episode_length if args.max_steps is None else min(args.max_steps, env.max_episode_length)
+    with torch.inference_mode():
+        obs = env.get_observations()
+        for step in range(steps):
+            obs, _, dones, _ = env.step(policy(obs))
+            climbed = env.climbed.numpy() != 0
+            # (worlds, bodies, 7) after the step (a world reset in it: its new state)
+            q = env.scene.state_0.body_q.numpy().reshape(args.worlds, env.bodies, 7)
+            terrain_z = env.terrain_z.numpy()
+            for w in np.nonzero(climbed & ~latched & ~ended)[0]:
+                latched[w] = True
+                rows.append(
+                    {
+                        "world": int(w),
+                        "step": step + 1,
+                        "base_x_past_riser": float(q[w, 0, 0] - riser_x[w]),
+                        "base_y": float(q[w, 0, 1]),
+                        "base_z": float(q[w, 0, 2]),
+                        "terrain_z_under_base": float(terrain_z[w]),
+                        "feet_x_past_riser": [float(q[w, b, 0] - riser_x[w]) for b in feet],
+                        "feet_y": [float(q[w, b, 1]) for b in feet],
+                        "feet_z": [float(q[w, b, 2]) for b in feet],
+                    }
+                )
+            ended |= dones.cpu().numpy().astype(bool)
+    return {
+        "checkpoint": str(args.checkpoint),
+        "riser_height": args.riser_height,
+        "num_steps": level.num_steps,
+        "top_height": level.top_height,
+        "stair_half_width": level.width / 2,
+        "worlds": args.worlds,
+        "control_steps": steps,
+        "latched": rows,
+    }
+
+
+def main(args: Args) -> None:
+    check(args.checkpoint.is_file(), "checkpoint", f"no such file: {args.checkpoint}")
+    check_length(args.riser_height, RISER_HEIGHT_RANGE, "riser_height")
+    check(args.worlds >= 1, "worlds", f"must be >= 1, got {args.worlds}")
+    check(args.num_steps is None or args.num_steps >= 1, "num_steps", f"must be >= 1, got {args.num_steps}")
+    check(args.max_steps is None or args.max_steps >= 1, "max_steps", f"must be >= 1, got {args.max_steps}")
+    report = probe(args)
+    for r in report["latched"]:
+        points = zip(r["feet_x_past_riser"], r["feet_y"], r["feet_z"], strict=True)
+        feet = ", ".join(f"({x:+.3f}, {y:+.3f}, {z:.3f})" for x, y, z in points)
+        print(
+            f"world {r['world']} step {r['step']}: base x past riser {r['base_x_past_riser']:+.3f} y {r['base_y']:+.3f}"
+            f" z {r['base_z']:.3f} (terrain {r['terrain_z_under_base']:.3f}); feet (x past riser, y, z) {feet}"
+        )
+    print(
+        f"climbed latched in {len(report['latched'])} of {report['worlds']} worlds "
+        f"(top at {report['top_height']:.3f} m, stairs |y| < {report['stair_half_width']:.2f} m)"
+    )
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(report, indent=1))
+
+
+if __name__ == "__main__":
+    try:
+        main(tyro.cli(Args))
+    except ConfigError as err:
+        print(f"error: --{err.field.replace('_', '-')}: {err.message}", file=sys.stderr)
+        raise SystemExit(2) from None
