@@ -1,6 +1,7 @@
 """Fixtures shared by every test folder."""
 
 import importlib.util
+import subprocess
 import sys
 
 import pytest
@@ -23,3 +24,15 @@ def load_tool():
         return sys.modules[name]
 
     return load
+
+
+@pytest.fixture(scope="session")
+def run_tool():
+    """``run_tool("merge_eval", [flags], cwd)``: the script run as a process (its exit code and one-line
+    errors are what a user sees); returns the ``subprocess.CompletedProcess`` with text output."""
+
+    def run(name: str, flags: list[str], cwd) -> subprocess.CompletedProcess:
+        script = REPO_ROOT / "tools" / f"{name}.py"
+        return subprocess.run([sys.executable, str(script), *flags], cwd=cwd, capture_output=True, text=True)
+
+    return run

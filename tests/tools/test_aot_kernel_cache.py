@@ -1,12 +1,7 @@
 """tools/aot_kernel_cache.py: CUDA binaries compiled on CPU land where a CUDA device looks them up."""
 
-import subprocess
-import sys
-
 import pytest
 import warp as wp
-
-from newton_stairs.config import REPO_ROOT
 
 
 @pytest.fixture(scope="module")
@@ -79,13 +74,8 @@ def test_compiles_a_module_into_the_path_a_cuda_device_loads(tool, tmp_path):
         (["--out", "x.tar.xz", "--arch", "9"], "--arch"),
     ],
 )
-def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path):
-    result = subprocess.run(
-        [sys.executable, str(REPO_ROOT / "tools" / "aot_kernel_cache.py"), *flags],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-    )
+def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path, run_tool):
+    result = run_tool("aot_kernel_cache", flags, tmp_path)
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert lines[-1].startswith(f"error: {field}:"), result.stderr

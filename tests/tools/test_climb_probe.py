@@ -1,8 +1,6 @@
 """tools/climb_probe.py: the base and feet of each world at the step its ``climbed`` flag latches."""
 
 import json
-import subprocess
-import sys
 
 import pytest
 
@@ -32,12 +30,7 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
         (["--checkpoint", str(SHIPPED), "--worlds", "0"], "--worlds"),
     ],
 )
-def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path):
-    result = subprocess.run(
-        [sys.executable, str(REPO_ROOT / "tools" / "climb_probe.py"), *flags],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-    )
+def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path, run_tool):
+    result = run_tool("climb_probe", flags, tmp_path)
     assert result.returncode == 2
     assert result.stderr.strip().splitlines()[-1].startswith(f"error: {field}:"), result.stderr
