@@ -40,7 +40,7 @@ def check(condition: bool, field: str, message: str) -> None:
 RISER_HEIGHT_RANGE = (0.05, 0.50)
 """Riser heights [m] the stairs generator, the training terrain, evaluation and the sweeps accept."""
 TREAD_DEPTH_RANGE = (0.25, 0.50)
-"""Tread depths [m] likewise (the longest fits the height grid's tile; the shortest holds the robot's feet)."""
+"""Tread depths [m] the stairs generator, the training terrain and evaluation accept."""
 
 
 def check_length(value: float, bounds: tuple[float, float], field: str, *, each: bool = False) -> None:
