@@ -232,7 +232,8 @@ def sample_terrain_height_kernel(
     terrain_z[world] = grid_height(heights, grid_origin, cell_size, base_g[0], base_g[1]) - offset[2]
 
 
-def _check_common(base_pose, grid_offset, grid: HeightGrid, mask):
+def check_grid_inputs(base_pose, grid_offset, grid: HeightGrid, mask):
+    """Validates the inputs every height-grid launcher shares; returns (world_count, device)."""
     if not isinstance(grid, HeightGrid):
         raise ValueError(f"grid: expected a HeightGrid, got {type(grid).__name__}")
     (world_count,) = check_array("base_pose", base_pose, wp.transform, (None,))
@@ -262,7 +263,7 @@ def compute_height_scan(
     per_point: thread layout; ``None`` picks one thread per (world, point) on CUDA and one per world on
     CPU (fewer, longer threads are faster there). Both give identical results.
     """
-    world_count, device = _check_common(base_pose, grid_offset, grid, mask)
+    world_count, device = check_grid_inputs(base_pose, grid_offset, grid, mask)
     (ray_count,) = check_array("pattern", pattern, wp.vec2, (None,), device)
     check_array("scan", scan, wp.float32, (world_count, ray_count), device)
     if world_count == 0 or ray_count == 0:
@@ -303,7 +304,7 @@ def compute_terrain_height(
     Independent of the scan pattern (so it exists with P_x = 0); feeds ``base_height_l2`` and fall
     detection. Arguments as ``compute_height_scan``.
     """
-    world_count, device = _check_common(base_pose, grid_offset, grid, mask)
+    world_count, device = check_grid_inputs(base_pose, grid_offset, grid, mask)
     check_array("terrain_z", terrain_z, wp.float32, (world_count,), device)
     if world_count == 0:
         return

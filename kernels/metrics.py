@@ -36,7 +36,7 @@ import warp as wp
 
 from ._checks import check_array, check_finite, check_mask, check_optional_array, check_positive
 from ._math import pose_is_upright, world_is_active
-from .height_scan import HeightGrid, grid_height
+from .height_scan import HeightGrid, check_grid_inputs, grid_height
 
 
 @wp.kernel(enable_backward=False)
@@ -385,7 +385,7 @@ def update_stair_progress(
     base x must reach. max_tilt [rad], min_base_height [m]: the upright test. Flags: ``wp.array[wp.int32]``
     (world_count,), cleared by ``reset_episode_metrics``.
     """
-    world_count, device = _world_count(base_pose)
+    world_count, device = check_grid_inputs(base_pose, grid_offset, grid, mask)
     check_array("terrain_z", terrain_z, wp.float32, (world_count,), device)
     check_array("last_riser_x", last_riser_x, wp.float32, (world_count,), device)
     check_array("body_q", body_q, wp.transform, (world_count, None), device)
@@ -393,17 +393,12 @@ def update_stair_progress(
     (contact_count,) = check_array("contact_bodies", contact_bodies, wp.int32, (None,), device)
     if contact_count == 0:
         raise ValueError("contact_bodies: expected at least one body index (the wheels or feet), got none")
-    check_array("grid_offset", grid_offset, wp.vec3, (world_count,), device)
-    if not isinstance(grid, HeightGrid):
-        raise ValueError(f"grid: expected a HeightGrid, got {type(grid).__name__}")
-    check_array("heights", grid.heights, wp.float32, grid.heights.shape, device)
     check_array("level", level, wp.int32, (world_count,), device)
     (level_count,) = check_array("level_landing_z", level_landing_z, wp.float32, (None,), device)
     if level_count == 0:
         raise ValueError("level_landing_z: expected at least one level, got none")
     for name, array in (("climbed", climbed), ("fell_after_climb", fell_after_climb), ("success", success)):
         check_array(name, array, wp.int32, (world_count,), device)
-    check_mask(mask, world_count, device)
     cos_max_tilt = _cos_tilt(max_tilt)
     min_base_height = check_finite("min_base_height", min_base_height)
     climb_margin = check_finite("climb_margin", climb_margin)
