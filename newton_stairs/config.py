@@ -126,6 +126,9 @@ class TerrainCfg:
     """Steps down after the landing."""
     width: float = 1.5
     """Stair width [m]."""
+    wall_height: float = 0.5
+    """Side walls along the whole ground, this much above each level's top landing [m], so a robot cannot
+    walk around the stairs (the reward pays forward speed either way); 0: open sides."""
     init_level_max: int = 0
     """Initial levels are drawn uniformly from [0, init_level_max]."""
     curriculum: bool = True
@@ -158,6 +161,7 @@ class TerrainCfg:
             f"must be in [0, {self.level_count - 1}], got {self.init_level_max}",
         )
         check(self.cell_size > 0, "terrain.cell_size", f"must be > 0, got {self.cell_size}")
+        check(self.wall_height >= 0, "terrain.wall_height", f"must be >= 0 (0: no walls), got {self.wall_height}")
         steps = self.approach_length / self.cell_size
         check(
             math.isclose(steps, round(steps), abs_tol=1e-6),

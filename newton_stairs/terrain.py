@@ -40,7 +40,8 @@ class LevelTables:
     """(levels,) world x of the last riser [m]."""
     landing_z: np.ndarray
     """(levels,) terrain height [m] from which a point is over the top landing: half a riser below it (the
-    landing is the highest terrain of a level; the tread below it is a whole riser lower)."""
+    landing is the highest step of a level, the tread below it a whole riser lower; only the side walls, which
+    no wheel or foot stands on, are higher)."""
     grid_offset: np.ndarray
     """(levels, 3) world -> grid frame offset of each level's lane [m]."""
 
@@ -69,12 +70,15 @@ class StairTerrain:
                 top_length=_snap(cfg.top_length, cell),
                 width=cfg.width,
                 descent=cfg.descent,
+                wall_height=cfg.wall_height,
             )
             for h, t in zip(risers, treads, strict=True)
         ]
         # Built geometry: the longest footprint, so its ground box covers every level.
         self.template = max(self.levels, key=lambda p: p.length)
-        self.box_count = len(self.template.segments())
+        self.box_names = [name for name, _, _ in self.template.boxes()]
+        """Prim name of each box index of the tables (every level has the same boxes, in this order)."""
+        self.box_count = len(self.box_names)
         self.tables = self._tables()
         self.heights, self.grid_origin = self._height_grid()
 
@@ -94,9 +98,9 @@ class StairTerrain:
         pose[..., 6] = 1.0
         scale = np.zeros((levels, boxes, 3), dtype=np.float32)
         for i, p in enumerate(self.levels):
-            for b, (x0, x1, top) in enumerate(p.segments()):
-                pose[i, b, :3] = ((x0 + x1) / 2, 0.0, top / 2)
-                scale[i, b] = ((x1 - x0) / 2, p.width / 2, top / 2)
+            for b, (_, centre, half) in enumerate(p.boxes()):
+                pose[i, b, :3] = centre
+                scale[i, b] = half
         last_riser = np.array([p.last_riser_x for p in self.levels], dtype=np.float32)
         landing = np.array([p.top_height - p.riser_height / 2 for p in self.levels], dtype=np.float32)
         offset = np.zeros((levels, 3), dtype=np.float32)
@@ -113,14 +117,14 @@ class StairTerrain:
         yc = (np.arange(y_cells) + 0.5) * cell - self.lane_width / 2
         heights = np.zeros((x_cells, len(self.levels) * y_cells), dtype=np.float32)
         for i, p in enumerate(self.levels):
-            profile = np.zeros(x_cells, dtype=np.float32)
-            for x_start, x_end, top in p.segments():
-                profile[(xc >= x_start) & (xc < x_end)] = top
-            on_stairs = np.abs(yc) < p.width / 2
-            heights[:, i * y_cells : (i + 1) * y_cells] = np.where(on_stairs[None, :], profile[:, None], 0.0)
+            lane = heights[:, i * y_cells : (i + 1) * y_cells]
+            for _, (cx, cy, cz), (hx, hy, hz) in p.boxes():
+                inside = ((xc >= cx - hx) & (xc < cx + hx))[:, None] & (np.abs(yc - cy) < hy)[None, :]
+                lane[inside] = np.maximum(lane[inside], cz + hz)
         return heights, (x0, 0.0)
 
     def height_at(self, level: int, x: float, y: float = 0.0) -> float:
         """Terrain height [m] of ``level`` at world (x, y), from the boxes' description (for tests)."""
-        p = self.levels[level]
-        return p.height_at(x) if abs(y) < p.width / 2 else 0.0
+        tops = [cz + hz for _, (cx, cy, cz), (hx, hy, hz) in self.levels[level].boxes()
+                if cx - hx <= x < cx + hx and abs(y - cy) < hy]  # fmt: skip
+        return max(tops, default=0.0)

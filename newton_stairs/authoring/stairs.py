@@ -3,8 +3,9 @@
 Layout along +X (the robot starts at x = 0 facing +X): a flat approach, ``num_steps`` risers up, a top
 landing, optionally the same steps down and a flat exit. Each step is one solid box from the ground to
 its tread, spanning exactly its tread in x, so risers are exact vertical faces (no ramps) and no two
-boxes overlap. :meth:`StairsParams.segments` is the single description both the USD boxes and the
-terrain height grid are made from.
+boxes overlap. Optionally (``wall_height`` > 0) two walls flank the stairs along the whole ground, so a
+robot cannot walk around them. :meth:`StairsParams.boxes` (steps from :meth:`StairsParams.segments`, then
+walls) is the single description both the USD boxes and the terrain height grid are made from.
 """
 
 from __future__ import annotations
@@ -43,13 +44,18 @@ class StairsParams:
     """Ground extends this far behind the start, past the end, and beyond each stair side."""
     ground_thickness: float = 0.2
     friction: float = 1.0
+    wall_height: float = 0.0
+    """Side walls along the whole ground (both stair sides, from behind the start to past the end), this
+    much higher than the top landing [m]; 0: no walls, flat ground beside the stairs."""
+    wall_thickness: float = 0.1
 
     def __post_init__(self):
         check_length(self.riser_height, RISER_HEIGHT_RANGE, "riser_height")
         check_length(self.tread_depth, TREAD_DEPTH_RANGE, "tread_depth")
         check(self.num_steps >= 1, "num_steps", f"must be >= 1, got {self.num_steps}")
-        for name in ("approach_length", "top_length", "width", "exit_length", "ground_thickness"):
+        for name in ("approach_length", "top_length", "width", "exit_length", "ground_thickness", "wall_thickness"):
             check(getattr(self, name) > 0, name, f"must be > 0, got {getattr(self, name)}")
+        check(self.wall_height >= 0, "wall_height", f"must be >= 0 (0: no walls), got {self.wall_height}")
 
     @property
     def first_riser_x(self) -> float:
@@ -85,6 +91,21 @@ class StairsParams:
                 x += t
         return blocks
 
+    def boxes(self) -> list[tuple[str, tuple[float, float, float], tuple[float, float, float]]]:
+        """Every stair box as (prim name, centre, half extents) [m]: ``step_NN`` in segment order, then with
+        ``wall_height`` the walls ``wall_0`` (-y side) and ``wall_1`` (+y side), each on the ground."""
+        out = [
+            (f"step_{i:02d}", ((x0 + x1) / 2, 0.0, top / 2), ((x1 - x0) / 2, self.width / 2, top / 2))
+            for i, (x0, x1, top) in enumerate(self.segments())
+        ]
+        if self.wall_height > 0:
+            x0, x1 = -self.ground_margin, self.length + self.ground_margin
+            half_z = (self.top_height + self.wall_height) / 2
+            y = (self.width + self.wall_thickness) / 2
+            half = ((x1 - x0) / 2, self.wall_thickness / 2, half_z)
+            out += [(f"wall_{k}", ((x0 + x1) / 2, side * y, half_z), half) for k, side in enumerate((-1.0, 1.0))]
+        return out
+
     def height_at(self, x: float) -> float:
         """Terrain height [m] at world x on the stair's centre line; a riser at x belongs to the block it starts."""
         for x0, x1, top in self.segments():
@@ -115,14 +136,8 @@ def author_stairs(params: StairsParams, path: str | Path | None = None) -> Usd.S
         ((x0 + x1) / 2, 0.0, -p.ground_thickness / 2),
         material,
     )
-    for i, (start, end, top) in enumerate(p.segments()):
-        ub.add_box_collider(
-            stage,
-            f"/{ROOT}/step_{i:02d}",
-            (end - start, p.width, top),
-            ((start + end) / 2, 0.0, top / 2),
-            material,
-        )
+    for name, centre, half in p.boxes():
+        ub.add_box_collider(stage, f"/{ROOT}/{name}", tuple(2 * h for h in half), centre, material)
     if path is not None:
         stage.GetRootLayer().Save()
     return stage

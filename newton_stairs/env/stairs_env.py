@@ -534,17 +534,18 @@ class StairsEnv(VecEnv):
         return found
 
     def _stair_box_shapes(self) -> np.ndarray:
-        """(world_count, boxes) global shape index of each world's step boxes, in segment order."""
+        """(world_count, boxes) global shape index of each world's stair boxes, in the terrain tables' order."""
         model = self.scene.model
-        labels = model.shape_label
+        column = {name: b for b, name in enumerate(self.terrain.box_names)}
         world = model.shape_world.numpy()
         index = np.full((self.num_envs, self.terrain.box_count), -1, dtype=np.int32)
-        for s, label in enumerate(labels):
+        for s, label in enumerate(model.shape_label):
             name = label.rsplit("/", 1)[-1]
-            if name.startswith("step_") and label.startswith("/Stairs/"):
-                index[world[s], int(name[5:])] = s
+            if label.startswith("/Stairs/") and name in column:
+                index[world[s], column[name]] = s
         if (index < 0).any():
-            raise RuntimeError("a world is missing one of its stair boxes (/Stairs/step_NN)")
+            missing = sorted({self.terrain.box_names[b] for b in np.nonzero(index < 0)[1]})
+            raise RuntimeError(f"a world is missing stair boxes {missing} (/Stairs/<name>)")
         return index
 
     def _randomize_model(self, rng: np.random.Generator) -> np.ndarray:

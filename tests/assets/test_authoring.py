@@ -60,6 +60,20 @@ def test_stair_boxes_match_segments_with_exact_risers():
     assert ground_hi[2] == pytest.approx(0.0, abs=1e-6) and ground_lo[0] < 0 < p.length < ground_hi[0]
 
 
+def test_side_walls_flank_the_stairs_along_the_whole_ground():
+    p = StairsParams(riser_height=0.15, num_steps=3, wall_height=0.5, wall_thickness=0.1)
+    stage = author_stairs(p)
+    ground_lo, ground_hi = _box_bounds(stage, "/Stairs/ground")
+    for name, side in (("wall_0", -1), ("wall_1", 1)):
+        lo, hi = _box_bounds(stage, f"/Stairs/{name}")
+        inner, outer = (hi[1], lo[1]) if side < 0 else (lo[1], hi[1])
+        assert inner == pytest.approx(side * p.width / 2, abs=1e-6)  # flush with the stairs' side
+        assert outer == pytest.approx(side * (p.width / 2 + 0.1), abs=1e-6)
+        assert lo[0] == pytest.approx(ground_lo[0], abs=1e-6) and hi[0] == pytest.approx(ground_hi[0], abs=1e-6)
+        assert lo[2] == pytest.approx(0.0, abs=1e-6) and hi[2] == pytest.approx(p.top_height + 0.5, abs=1e-6)
+    assert not author_stairs(StairsParams()).GetPrimAtPath("/Stairs/wall_0").IsValid()  # default: open sides
+
+
 def test_height_at_resolves_a_riser_to_the_block_it_starts():
     p = StairsParams(riser_height=0.1, tread_depth=0.3, num_steps=3, approach_length=2.0)
     assert p.height_at(1.999) == 0.0

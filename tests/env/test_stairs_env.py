@@ -118,6 +118,28 @@ def test_terrain_curriculum_moves_levels_up_and_down():
     assert float(env.last_riser_x.numpy()[0]) < landing_x - 0.6  # level 4's treads are shorter
 
 
+@pytest.mark.parametrize("wall_height", [0.0, 0.5])
+def test_side_walls_stop_a_robot_leaving_the_stairs_lane(wall_height):
+    # a robot shoved sideways towards the stairs' side: with walls it stays in the lane, without it leaves
+    env = make(num_envs=1, terrain=TerrainCfg(riser_heights=(0.10,), wall_height=wall_height, curriculum=False))
+    env.reset()
+    half_width = env.cfg.terrain.width / 2
+    q, qd = world_view(env, env.scene.state_0.joint_q), world_view(env, env.scene.state_0.joint_qd)
+    q[0, 0], q[0, 1] = 0.5, half_width - 0.35
+    qd[0, :] = 0.0
+    qd[0, 1] = 3.0  # m/s towards +y
+    y = []
+    for _ in range(round(0.5 / env.dt)):
+        env.step(torch.zeros(1, env.num_actions))
+        if env.episode_length_buf[0] == 0:
+            break  # terminated (fell over): the last pose is the one before the reset
+        y.append(float(q[0, 1]))
+    if wall_height:
+        assert max(y) < half_width, "the wall holds the base inside the lane"
+    else:
+        assert max(y) > half_width + env.cfg.terrain.width / 4, "open sides: the shove carries it off the stairs' side"
+
+
 def test_command_range_widens_when_tracking_is_good():
     commands = CommandCfg(lin_vel_x_range=(0.0, 0.0), curriculum=True, lin_vel_x_limit=(-1.0, 1.0))
     env = make(num_envs=2, commands=commands, episode_length_s=0.2)
