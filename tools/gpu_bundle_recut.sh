@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Re-cut parts 1 and 2 of the ../shared/gpu/ bundle into three chunks that fit a device call's 64 MiB carry
-# beside this tree's tracked files (each part is ~58 MiB; with the tracked results and policies the call is
-# refused as over 64 MiB). Run once after ../shared/gpu/make_bundle.sh .gpu_bundle, then four calls back to back:
+# Re-cut parts 1 and 2 of the ../shared/gpu/ bundle into chunks that each fit a device call's 64 MiB carry
+# beside this tree's tracked files (each part is ~58 MiB; with the tracked results and policies a part is
+# refused as over 64 MiB). The chunk count follows the tracked tree's size (CHUNKS overrides it). Run once
+# after ../shared/gpu/make_bundle.sh .gpu_bundle, then one call per chunk back to back, then part 3:
 #   carry [".gpu_bundle/chunk0"]  command  bash .gpu_bundle/chunk0/stash.sh
-#   carry [".gpu_bundle/chunk1"]  command  bash .gpu_bundle/chunk1/stash.sh
-#   carry [".gpu_bundle/chunk2"]  command  bash .gpu_bundle/chunk2/stash.sh   (assembles part 1, empties part 2)
+#   ...                                    (the last chunk assembles part 1 and empties part 2)
 #   carry [".gpu_bundle/part3"]   command  bash .gpu_bundle/part3/stash.sh && source /tmp/gpu_env.sh && ...
+# Device calls carry tracked files too: when results grow past a chunk's room, re-run this.
 # To carry this project's compiled kernels too (and the Newton kernels its scenes build), compiled on CPU:
 #   python tools/aot_kernel_cache.py --base .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz \
 #     --out .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz
@@ -14,28 +15,37 @@ b=${1:-.gpu_bundle}
 [ -f "$b/part1/site.tar.xz.1" ] && [ -f "$b/part2/site.tar.xz.2" ] || { echo "$b/part1 and $b/part2 needed" >&2; exit 2; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cat "$b/part1/site.tar.xz.1" "$b/part2/site.tar.xz.2" > "$tmp/p12"
-split -n 3 -d "$tmp/p12" "$tmp/c"
-for k in 0 1 2; do mkdir -p "$b/chunk$k"; mv "$tmp/c0$k" "$b/chunk$k/chunk"; done
+limit=$(( 64 * 1024 * 1024 ))
+tracked=$(git ls-files -z | du -cb --files0-from=- 2>/dev/null | tail -1 | cut -f1)
+room=$(( limit - tracked - 2 * 1024 * 1024 ))  # 2 MiB kept for untracked files and the stash scripts
+[ "$room" -gt $(( 4 * 1024 * 1024 )) ] || { echo "tracked files ($tracked B) leave no room in a 64 MiB call" >&2; exit 2; }
+size=$(stat -c %s "$tmp/p12")
+n=${CHUNKS:-$(( (size + room - 1) / room ))}
+rm -rf "$b"/chunk*
+split -n "$n" -d -a 2 "$tmp/p12" "$tmp/c"
+last=$(( n - 1 ))
 sum=$(md5sum < "$tmp/p12" | cut -c1-12)
-cat > "$b/chunk0/stash.sh" <<'S'
+for k in $(seq 0 "$last"); do
+  mkdir -p "$b/chunk$k"; mv "$tmp/c$(printf %02d "$k")" "$b/chunk$k/chunk"
+  if [ "$k" -lt "$last" ]; then
+    cat > "$b/chunk$k/stash.sh" <<S
 #!/usr/bin/env bash
 set -e
-mkdir -p /tmp/gpu_bundle && cp "$(dirname "$0")"/chunk /tmp/gpu_bundle/c0 && echo "chunk 0 of 3 stashed"
+mkdir -p /tmp/gpu_bundle
+for j in \$(seq 0 $(( k - 1 ))); do [ -f /tmp/gpu_bundle/c\$j ] || { echo "missing chunk \$j: the machine went cold"; exit 3; }; done
+cp "\$(dirname "\$0")"/chunk /tmp/gpu_bundle/c$k && echo "chunk $k of $n stashed"
 S
-cat > "$b/chunk1/stash.sh" <<'S'
+  else
+    cat > "$b/chunk$k/stash.sh" <<S
 #!/usr/bin/env bash
 set -e
-[ -f /tmp/gpu_bundle/c0 ] || { echo "missing chunk 0: the machine went cold"; exit 3; }
-cp "$(dirname "$0")"/chunk /tmp/gpu_bundle/c1 && echo "chunk 1 of 3 stashed"
-S
-cat > "$b/chunk2/stash.sh" <<S
-#!/usr/bin/env bash
-set -e
-for k in 0 1; do [ -f /tmp/gpu_bundle/c\$k ] || { echo "missing chunk \$k: the machine went cold"; exit 3; }; done
-cat /tmp/gpu_bundle/c0 /tmp/gpu_bundle/c1 "\$(dirname "\$0")"/chunk > /tmp/gpu_bundle/site.tar.xz.1
+for j in \$(seq 0 $(( k - 1 ))); do [ -f /tmp/gpu_bundle/c\$j ] || { echo "missing chunk \$j: the machine went cold"; exit 3; }; done
+cat \$(for j in \$(seq 0 $(( k - 1 ))); do echo /tmp/gpu_bundle/c\$j; done) "\$(dirname "\$0")"/chunk > /tmp/gpu_bundle/site.tar.xz.1
 : > /tmp/gpu_bundle/site.tar.xz.2
-rm /tmp/gpu_bundle/c0 /tmp/gpu_bundle/c1
+rm /tmp/gpu_bundle/c*
 echo "parts 1+2 assembled: \$(md5sum < /tmp/gpu_bundle/site.tar.xz.1 | cut -c1-12) (expected $sum)"
 S
+  fi
+done
 chmod +x "$b"/chunk*/stash.sh
-echo "chunks written to $b/chunk0..2 (parts 1+2 md5 $sum)"
+echo "$n chunks of $(( $(stat -c %s "$b/chunk0/chunk") / 1024 / 1024 )) MiB written to $b/chunk0..$last (parts 1+2 md5 $sum)"
