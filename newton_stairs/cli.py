@@ -48,7 +48,7 @@ assets_app.command(author_app, name="author", help="Author USD robots and stairs
 
 @app.command(name="demo")
 def demo(
-    policy: str = "wheeled-gated-ppo-bc",
+    policy: str = "wheeled-teacher",
     riser_heights: tuple[float, ...] | None = None,
     episodes: int = 8,
     episode_length_s: float = 20.0,
@@ -251,6 +251,7 @@ def eval_cmd(
     lin_vel_x_range: tuple[float, float] | None = DEFAULT_EVAL.lin_vel_x_range,
     episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
     max_envs: int = DEFAULT_EVAL.max_envs,
+    sample_actions: bool = DEFAULT_EVAL.sample_actions,
     gate_trace_height: float | None = None,
 ) -> int:
     """Evaluates policies at fixed riser heights: success rate with a Wilson 95 % interval, falls, time to climb.
@@ -273,6 +274,8 @@ def eval_cmd(
         lin_vel_x_range: Forward speed commands [m/s]; default: the task's forward range.
         episode_length_s: Episode length [s]; default: the task's.
         max_envs: Parallel worlds at most.
+        sample_actions: Sample each action from the policy's Gaussian (its learned std, as in training) instead
+            of acting with its mean; rsl-rl checkpoints only (a TorchScript export holds only the mean).
         gate_trace_height: Riser height [m] of one more episode per policy, recorded per control step: wheel
             contact forces, contact gates and BC weight w (gates.json, gates.png; the contact-guided seed's
             fig. 3). Wheeled-stairs policies only.
@@ -281,6 +284,7 @@ def eval_cmd(
         checkpoint_spec,
         evaluate_policies,
         format_markdown,
+        is_torchscript,
         write_gate_trace,
         write_report,
     )
@@ -301,11 +305,15 @@ def eval_cmd(
         lin_vel_x_range=lin_vel_x_range,
         episode_length_s=episode_length_s,
         max_envs=max_envs,
+        sample_actions=sample_actions,
     )
     names = policy_name or (None,) * len(checkpoint)
     specs = [checkpoint_spec(path, name, task) for path, name in zip(checkpoint, names, strict=True)]
     unique = [s.name for s in specs]
     check(len(set(unique)) == len(unique), "policy_name", f"names must be unique, got {', '.join(unique)}")
+    scripted = [s.name for s in specs if sample_actions and is_torchscript(s.checkpoint)]
+    check(not scripted, "sample_actions", f"needs rsl-rl checkpoints (model_<it>.pt); a TorchScript export holds "
+          f"only the policy's mean: {', '.join(scripted)}")  # fmt: skip
     if gate_trace_height is not None:
         check_length(gate_trace_height, RISER_HEIGHT_RANGE, "gate_trace_height")
         legged = [s.name for s in specs if s.task_cfg.robot.kind != "wheeled_biped"]

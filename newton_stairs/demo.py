@@ -21,7 +21,8 @@ from newton_stairs.config import REPO_ROOT, RobotCfg, SimCfg, check
 
 POLICIES = REPO_ROOT / "policies"
 """Shipped policies: one folder each with policy.pt (TorchScript), config.json (its run's) and card.md."""
-DEFAULT_POLICY = "wheeled-gated-ppo-bc"
+DEFAULT_POLICY = "wheeled-teacher"
+"""The demo's policy: the leg-only teacher, the one shipped wheeled policy that climbs (policies/README.md)."""
 
 UPRIGHT_TILT = 0.6
 """A base pitch above this [rad] (~34 deg) counts as fallen."""
@@ -138,6 +139,13 @@ def policy_path(policy: str) -> Path:
     return path
 
 
+def _showcase_height(result, riser_heights) -> float:
+    """The riser height the policy succeeded at most often (the middle height on a tie, e.g. no success)."""
+    middle = len(riser_heights) // 2
+    rates = [h.success_rate for h in result.heights]
+    return riser_heights[max(range(len(rates)), key=lambda i: (rates[i], i == middle))]
+
+
 def record_usd(spec, riser_height: float, path: Path, seconds: float = 6.0, seed: int = 0, device: str = "cpu") -> dict:
     """One episode of one world on the task's staircase of ``riser_height``, written as a time-sampled USD
     stage by Newton's USD viewer (``newton.viewer.ViewerUSD``, one frame per control step); opens in any USD
@@ -181,7 +189,8 @@ def run_policy_demo(
 ) -> list[Path]:
     """Evaluates a shipped policy on CPU at a few riser heights (eval.json / eval.md / eval.png in ``out``) and
     records one episode as ``out/episode.usda`` and, for the wheeled biped, the contact gates of one more
-    (``out/gates.json``, ``gates.png``); returns the files written. ``riser_heights`` None takes
+    (``out/gates.json``, ``gates.png``), both at ``usd_riser_height`` or else the evaluated height with the
+    highest success rate (the middle one on a tie); returns the files written. ``riser_heights`` None takes
     the shipped policy's task default (5 / 10 / 15 cm for the wheeled biped, 10 / 16 / 20 cm for the biped)."""
     from newton_stairs.evaluation import EvalCfg, checkpoint_spec, evaluate_policies, write_gate_trace, write_report
 
@@ -198,7 +207,7 @@ def run_policy_demo(
     progress(f"evaluating shipped policy {path.parent.name} ({spec.task_cfg.task}) on {device}")
     results = evaluate_policies([spec], cfg, device, progress=progress)
     files = write_report(results, out)
-    height = usd_riser_height if usd_riser_height is not None else riser_heights[len(riser_heights) // 2]
+    height = usd_riser_height if usd_riser_height is not None else _showcase_height(results[0], riser_heights)
     if usd:
         episode = record_usd(spec, height, Path(out) / "episode.usda", seconds=episode_length_s or 10.0, device=device)
         progress(

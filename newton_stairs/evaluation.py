@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import io
 import json
 import math
@@ -223,6 +224,10 @@ class EvalCfg:
     """None keeps the task's (20 s)."""
     max_envs: int = 4096
     """Parallel worlds at most; fewer when height x episodes is smaller."""
+    sample_actions: bool = False
+    """Sample every action from the policy's Gaussian (its learned std, as in training; torch seeded with
+    ``seed``) instead of acting with its mean, the default and how a deployed policy acts. Needs rsl-rl
+    checkpoints (model_<it>.pt): a TorchScript export holds only the mean."""
 
     def __post_init__(self):
         check(len(self.riser_heights) > 0, "riser_heights", "needs at least one height")
@@ -375,15 +380,18 @@ def checkpoint_spec(path: Path, name: str | None = None, task: str | None = None
     return PolicySpec(name or default, env_cfg, checkpoint=path, method=method)
 
 
-def load_policy(path: Path, env) -> Callable:
-    """obs -> actions of a checkpoint on ``env``'s device: TorchScript, or the deterministic actor of an
-    rsl-rl checkpoint rebuilt from its run's config on ``env`` (only the actor's weights are read)."""
+def load_policy(path: Path, env, sample: bool = False) -> Callable:
+    """obs -> actions of a checkpoint on ``env``'s device: TorchScript, or the actor of an rsl-rl checkpoint
+    rebuilt from its run's config on ``env`` (only the actor's weights are read), deterministic (its mean), or
+    with ``sample`` drawn from its Gaussian with the learned std (torch's global generator)."""
     import torch
 
     from newton_stairs.runner import load_run_config, make_runner
 
     path = Path(path)
     if is_torchscript(path):
+        check(not sample, "sample_actions", f"needs an rsl-rl checkpoint (model_<it>.pt): {path} is TorchScript, "
+              "which holds only the policy's mean")  # fmt: skip
         return as_policy(torch.jit.load(str(path), map_location=env.device).eval())
     run = run_folder_of(path)
     check(run is not None, "checkpoint", f"{path} has no run folder (config.json) beside it")
@@ -394,7 +402,8 @@ def load_policy(path: Path, env) -> Callable:
     with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints both models on construction
         runner = make_runner(train_cfg, env, None, env.device)
     runner.load(str(path), load_cfg={"actor": True}, map_location=env.device)
-    return runner.get_inference_policy(env.device)
+    actor = runner.get_inference_policy(env.device)
+    return functools.partial(actor, stochastic_output=True) if sample else actor
 
 
 # =================================================================================================
@@ -613,6 +622,8 @@ def evaluate_policies(
     specs: Sequence[PolicySpec], cfg: EvalCfg, device: str = "cpu", progress: Callable[[str], None] | None = None
 ) -> list[EvalResult]:
     """Evaluates every policy at every height of ``cfg``; one env per distinct task, shared by its policies."""
+    import torch
+
     from newton_stairs.env import StairsEnv
 
     levels, quotas = world_quotas(cfg.num_envs, len(cfg.riser_heights), cfg.episodes)
@@ -627,7 +638,14 @@ def evaluate_policies(
             progress(
                 f"evaluating {spec.name} on {env_cfg.task}: {cfg.episodes} episodes per height, {env.num_envs} worlds"
             )
-        policy = as_policy(spec.policy) if spec.policy is not None else load_policy(spec.checkpoint, env)
+        check(not (cfg.sample_actions and spec.policy is not None), "sample_actions",
+              f"needs a checkpoint file; {spec.name} is an in-memory policy")  # fmt: skip
+        if spec.policy is not None:
+            policy = as_policy(spec.policy)
+        else:
+            policy = load_policy(spec.checkpoint, env, sample=cfg.sample_actions)
+        if cfg.sample_actions:
+            torch.manual_seed(cfg.seed)  # every policy draws its action noise from the same seeded stream
         episodes = run_episodes(env, policy, levels, quotas, cfg.seed)
         heights = tuple(
             HeightResult.from_episodes(h, {k: v[episodes["level"] == i] for k, v in episodes.items()})
@@ -643,6 +661,7 @@ def evaluate_policies(
             "num_steps": env_cfg.terrain.num_steps,
             "tread_depth": cfg.tread_depth,
             "seed": cfg.seed,
+            "actions": "sampled" if cfg.sample_actions else "mean",
         }
         results.append(
             EvalResult(
@@ -1040,12 +1059,16 @@ def _setting(results: Sequence[EvalResult], key: str) -> str:
 def format_markdown(results: Sequence[EvalResult]) -> str:
     heights = [h.riser_height for h in results[0].heights]
     s = {key: _setting(results, key) for key in dict.fromkeys(k for r in results for k in r.settings)}
+    # reports written before the setting existed acted with the mean
+    actions = s.get("actions", "mean").replace("None", "mean").replace("mean", "each policy's mean")
+    actions = actions.replace("sampled", "sampled from each policy's Gaussian, as in training")
     lines = [
         "# Stair evaluation",
         "",
         f"{s.get('episodes_per_height')} episodes per height and policy, {s.get('episode_length_s')} s each, "
         f"forward command {s.get('lin_vel_x_range')} m/s, {s.get('num_steps')} riser(s) with "
-        f"{s.get('tread_depth')} m treads, seed {s.get('seed')}, {s.get('num_envs')} worlds on {s.get('device')}. "
+        f"{s.get('tread_depth')} m treads, seed {s.get('seed')}, {s.get('num_envs')} worlds on {s.get('device')}; "
+        f"actions: {actions}. "
         "Success: climbed onto the top landing (base past the last riser, every wheel or foot on the landing) "
         "and no fall until the time-out.",
         "",

@@ -235,7 +235,11 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         raise ConfigError("teacher_checkpoint", str(err)) from err
     resume = latest_checkpoint(run_dir)
     if resume is not None:
-        runner.load(str(resume), map_location=device)
+        load_cfg = None
+        if OPTIMIZER_KEY not in torch.load(resume, map_location="cpu", weights_only=False):
+            load_cfg = {"actor": True, "critic": True, "iteration": True, "rnd": True}
+            progress(f"{resume} holds no optimizer state (a slimmed checkpoint): Adam restarts from zero moments")
+        runner.load(str(resume), load_cfg=load_cfg, map_location=device)
         # a checkpoint stores the index of its last finished iteration: continue with the next one
         runner.current_learning_iteration += 1
         progress(f"resumed {resume}: continuing at iteration {runner.current_learning_iteration}")
@@ -249,6 +253,29 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         total = sum(float(p.detach().double().sum()) for p in runner.alg.get_policy().parameters())
         progress(f"rank {dist.rank}/{dist.world_size}: actor parameter sum {total:.10e}")
     return run_dir
+
+
+OPTIMIZER_KEY = "optimizer_state_dict"
+"""Where rsl-rl's OnPolicyRunner.save keeps Adam's state: two moments per weight, 2/3 of a checkpoint."""
+
+
+def slim_checkpoint(src: Path, dst: Path) -> tuple[int, int]:
+    """Writes ``src`` without its optimizer state(s) to ``dst`` (atomically; ``dst`` may be ``src``): the
+    weights, iteration and infos that evaluation, export, a teacher and a resume need, at a third of the
+    size, for committing. A run resumed from it restarts Adam's moments. Returns (bytes before, after)."""
+    import torch
+
+    src, dst = Path(src), Path(dst)
+    check(src.is_file(), "checkpoint", f"{src} is not a file")
+    saved = torch.load(src, map_location="cpu", weights_only=False)
+    check(isinstance(saved, dict) and "actor_state_dict" in saved, "checkpoint",
+          f"{src} is not an rsl-rl checkpoint (no actor_state_dict)")  # fmt: skip
+    before = src.stat().st_size
+    slim = {k: v for k, v in saved.items() if k not in (OPTIMIZER_KEY, "rnd_optimizer_state_dict")}
+    tmp = dst.with_name(dst.name + ".tmp")
+    torch.save(slim, tmp)
+    os.replace(tmp, dst)
+    return before, dst.stat().st_size
 
 
 def _jsonable(value):

@@ -6,8 +6,10 @@
 Runs one episode per world (the evaluation's env: one staircase of ``--riser-height``, no curricula) and, at
 the control step a world's flag latches, records its base (x past the last riser, y, z, the terrain height
 under it) and the position of each wheel or foot. A base far to the side (|y| beyond half the stair width)
-or feet below the top mean the rule counted a robot that did not climb. Prints one line per latch and the
-count; ``--json`` writes them. Exit 2 on bad input.
+or feet below the top mean the rule counted a robot that did not climb. Also, for every world's episode, how
+far the base got (the furthest base x before the episode ended) and whether it ended early (a fall), to tell
+a robot that stands still from one that stalls at the first riser. Prints one line per latch, the counts and
+the furthest-x quantiles; ``--json`` writes them. Exit 2 on bad input.
 """
 
 from __future__ import annotations
@@ -37,6 +39,8 @@ class Args:
     """Control steps to run at most; default the episode length."""
     json: Path | None = None
     """Also write the latches as JSON here."""
+    sample_actions: bool = False
+    """Sample actions from the policy's Gaussian (as in training; rsl-rl checkpoints) instead of its mean."""
 
 
 def probe(args: Args) -> dict:
@@ -50,7 +54,8 @@ def probe(args: Args) -> dict:
     spec = checkpoint_spec(args.checkpoint)
     cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
     env = StairsEnv(dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds), "cpu")
-    policy = load_policy(spec.checkpoint, env)
+    policy = load_policy(spec.checkpoint, env, sample=args.sample_actions)
+    torch.manual_seed(0)
     # the wheels / feet, found as the env finds them, but here, so the probe also runs against an env of a
     # commit before the env had them (e.g. bbc84e6, the rule without the feet)
     pattern = CONTACT_SHAPES[env.robot.kind].split("/")[0]
@@ -59,12 +64,14 @@ def probe(args: Args) -> dict:
     level = env.terrain.levels[0]
     riser_x = env.last_riser_x.numpy()
     latched, ended = np.zeros(args.worlds, bool), np.zeros(args.worlds, bool)
+    furthest, ended_early = np.full(args.worlds, -np.inf), np.zeros(args.worlds, bool)
     rows = []
     steps = env.max_episode_length if args.max_steps is None else min(args.max_steps, env.max_episode_length)
     with torch.inference_mode():
         obs = env.get_observations()
         for step in range(steps):
-            obs, _, dones, _ = env.step(policy(obs))
+            obs, _, dones, extras = env.step(policy(obs))
+            done = dones.cpu().numpy().astype(bool)
             climbed = env.climbed.numpy() != 0
             # (worlds, bodies, 7) after the step (a world reset in it: its new state)
             q = env.scene.state_0.body_q.numpy().reshape(args.worlds, env.bodies, 7)
@@ -84,7 +91,12 @@ def probe(args: Args) -> dict:
                         "feet_z": [float(q[w, b, 2]) for b in feet],
                     }
                 )
-            ended |= dones.cpu().numpy().astype(bool)
+            # a world that reset in this step shows its new episode's state: count its episode up to the last one
+            going = ~ended & ~done
+            furthest[going] = np.maximum(furthest[going], q[going, 0, 0])
+            time_out = extras["time_outs"].cpu().numpy().astype(bool)
+            ended_early |= ~ended & done & ~time_out
+            ended |= done
     return {
         "checkpoint": str(args.checkpoint),
         "riser_height": args.riser_height,
@@ -93,7 +105,12 @@ def probe(args: Args) -> dict:
         "stair_half_width": level.width / 2,
         "worlds": args.worlds,
         "control_steps": steps,
+        "actions": "sampled" if args.sample_actions else "mean",
+        "first_riser_x": level.first_riser_x,
+        "last_riser_x": level.last_riser_x,
         "latched": rows,
+        "furthest_base_x": [float(x) for x in furthest],
+        "ended_early": [bool(e) for e in ended_early],
     }
 
 
@@ -103,6 +120,11 @@ def main(args: Args) -> None:
     check(args.worlds >= 1, "worlds", f"must be >= 1, got {args.worlds}")
     check(args.num_steps is None or args.num_steps >= 1, "num_steps", f"must be >= 1, got {args.num_steps}")
     check(args.max_steps is None or args.max_steps >= 1, "max_steps", f"must be >= 1, got {args.max_steps}")
+    if args.sample_actions:
+        from newton_stairs.evaluation import is_torchscript
+
+        check(not is_torchscript(args.checkpoint), "sample_actions",
+              f"needs an rsl-rl checkpoint (model_<it>.pt): {args.checkpoint} is TorchScript")  # fmt: skip
     report = probe(args)
     for r in report["latched"]:
         points = zip(r["feet_x_past_riser"], r["feet_y"], r["feet_z"], strict=True)
@@ -114,6 +136,15 @@ def main(args: Args) -> None:
     print(
         f"climbed latched in {len(report['latched'])} of {report['worlds']} worlds "
         f"(top at {report['top_height']:.3f} m, stairs |y| < {report['stair_half_width']:.2f} m)"
+    )
+    import numpy as np
+
+    furthest = np.asarray(report["furthest_base_x"])
+    reached = furthest[np.isfinite(furthest)]
+    quantiles = ", ".join(f"{x:.2f}" for x in np.quantile(reached, [0, 0.25, 0.5, 0.75, 1])) if reached.size else "-"
+    print(
+        f"furthest base x [m] (min, quartiles, max): {quantiles}; first riser at {report['first_riser_x']:.2f}, last "
+        f"at {report['last_riser_x']:.2f}; {sum(report['ended_early'])} of {report['worlds']} episodes ended early"
     )
     if args.json is not None:
         args.json.parent.mkdir(parents=True, exist_ok=True)

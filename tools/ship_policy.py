@@ -39,6 +39,8 @@ class Args:
     command: str = "unknown"
     wall_time_s: float | None = None
     """Training wall time of the run [s]."""
+    wall_time_source: str = "its pipeline stage: env build + training"
+    """What --wall-time-s measured (printed beside it)."""
     root: Path = REPO_ROOT / "policies"
 
 
@@ -101,11 +103,7 @@ def main(args: Args) -> None:
         f"- commit: `{args.commit}`; card: {args.card}",
         f"- iterations: {iteration + 1} x {train_cfg.num_envs} envs x {train_cfg.algo_cfg.num_steps_per_env} steps "
         f"= {steps:,} env-steps"
-        + (
-            f"; wall time {args.wall_time_s:.0f} s (its pipeline stage: env build + training)"
-            if args.wall_time_s is not None
-            else ""
-        ),
+        + (f"; wall time {args.wall_time_s:.0f} s ({args.wall_time_source})" if args.wall_time_s is not None else ""),
         f"- source checkpoint: `{Path(*Path(checkpoint).parts[-3:])}`",
         "",
         "## Evaluation",

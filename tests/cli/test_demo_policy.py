@@ -58,11 +58,28 @@ def test_demo_evaluates_a_shipped_policy_and_writes_usd(shipped, tmp_path, capsy
     assert "USD animation:" in printed
 
 
+def test_the_usd_episode_goes_to_the_most_successful_height():
+    from newton_stairs.demo import _showcase_height
+    from newton_stairs.evaluation import EvalResult, HeightResult
+
+    def result(rates):
+        heights = tuple(
+            HeightResult(h, 10, round(10 * r), r, (0.0, 1.0), 0, 0, 0, None, None, None)
+            for h, r in zip((0.05, 0.10, 0.15), rates, strict=True)
+        )
+        return EvalResult(name="p", method="p", task="t", heights=heights)
+
+    assert _showcase_height(result((0.4, 0.1, 0.0)), (0.05, 0.10, 0.15)) == 0.05
+    assert _showcase_height(result((0.0, 0.0, 0.3)), (0.05, 0.10, 0.15)) == 0.15
+    assert _showcase_height(result((0.0, 0.0, 0.0)), (0.05, 0.10, 0.15)) == 0.10  # no success: the middle one
+    assert _showcase_height(result((0.2, 0.1, 0.2)), (0.05, 0.10, 0.15)) == 0.05  # a tie off the middle: the first
+
+
 def test_every_shipped_policy_has_its_files():
     from newton_stairs.demo import shipped_policies
 
     names = shipped_policies()
-    assert "wheeled-gated-ppo-bc" in names  # the demo's default
+    assert "wheeled-teacher" in names and "wheeled-gated-ppo-bc" in names  # the demo's default, the method
     for name in names:
         folder = REPO_ROOT / "policies" / name
         assert (folder / "card.md").is_file() and (folder / "policy.pt").stat().st_size < 5_000_000
@@ -74,9 +91,9 @@ def test_demo_default_policy_on_two_worlds(tmp_path, capsys):
     argv = ["demo", "--riser-heights", "0.05", "0.10", "--episodes", "1", "--episode-length-s", "0.5"]
     assert main([*argv, "--out", str(out), "--no-usd"]) == 0
     printed = capsys.readouterr().out
-    assert "| wheeled-gated-ppo-bc |" in printed
+    assert "| wheeled-teacher |" in printed
     result = json.loads((out / "eval.json").read_text())["results"][0]
-    assert result["method"] == "gated-ppo-bc" and result["settings"]["num_envs"] == 2
+    assert result["method"] == "teacher" and result["settings"]["num_envs"] == 2
     assert not (out / "episode.usda").exists() and (out / "gates.png").is_file()
 
 

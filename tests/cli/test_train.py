@@ -43,6 +43,33 @@ def test_resume_continues_the_iteration_count(tmp_path, teacher_run, capsys):
     assert torch.load(run / "model_3.pt", weights_only=False)["iter"] == 3
 
 
+def test_slimmed_checkpoint_keeps_the_weights_and_resumes(tmp_path, teacher_run, capsys, run_tool):
+    import shutil
+
+    run = tmp_path / "teacher"
+    shutil.copytree(teacher_run, run)
+    (run / "model_0.pt").unlink()
+    full = torch.load(run / "model_1.pt", weights_only=False)
+    done = run_tool("slim_checkpoint", [str(run / "model_1.pt"), "--in-place"], tmp_path)
+    assert done.returncode == 0, done.stderr
+    slim = torch.load(run / "model_1.pt", weights_only=False)
+    assert "optimizer_state_dict" in full and "optimizer_state_dict" not in slim
+    assert slim["iter"] == full["iter"] == 1
+    for key in ("actor_state_dict", "critic_state_dict"):
+        assert slim[key].keys() == full[key].keys()
+        assert all(torch.equal(slim[key][k], full[key][k]) for k in full[key])
+    capsys.readouterr()
+    assert main(["train", "--algo", "teacher", "--run-dir", str(run), *SMALL, "--max-iterations", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "holds no optimizer state" in out and "continuing at iteration 2" in out
+    assert torch.load(run / "model_2.pt", weights_only=False)["iter"] == 2
+    # bad input: one line naming the flag, exit 2
+    bad = run_tool("slim_checkpoint", [str(run / "model_2.pt")], tmp_path)
+    assert bad.returncode == 2 and bad.stderr.strip().startswith("error: --out:"), bad.stderr
+    missing = run_tool("slim_checkpoint", [str(run / "nope.pt"), "--in-place"], tmp_path)
+    assert missing.returncode == 2 and missing.stderr.startswith("error: --checkpoint:")
+
+
 def test_export_loads_back_and_gives_the_same_actions(teacher_run, tmp_path):
     from newton_stairs.env import StairsEnv
     from newton_stairs.runner import env_cfg_for, latest_checkpoint, load_run_config, make_runner

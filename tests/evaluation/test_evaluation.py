@@ -331,6 +331,45 @@ def test_eval_cli_writes_the_report_for_run_checkpoints_and_torchscript(tmp_path
     assert (out / "eval.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
+def test_sampled_actions_follow_the_policy_std_and_repeat_with_the_seed(tmp_path, capsys):
+    import dataclasses
+
+    from newton_stairs.config import AlgoCfg, wheeled_stairs
+    from newton_stairs.env import StairsEnv
+    from newton_stairs.evaluation import load_policy
+    from newton_stairs.runner import TrainCfg, export_policy, train
+
+    run = tmp_path / "run"
+    algo = AlgoCfg(hidden_dims=(16,), num_steps_per_env=4, num_mini_batches=1, num_learning_epochs=1)
+    train(TrainCfg(num_envs=2, max_iterations=1, device="cpu", run_dir=run, algo_cfg=algo), progress=lambda _: None)
+    env = StairsEnv(dataclasses.replace(wheeled_stairs(), num_envs=2), "cpu")
+    obs = env.get_observations()
+    mean, sampled = load_policy(run / "model_0.pt", env), load_policy(run / "model_0.pt", env, sample=True)
+    std = torch.load(run / "model_0.pt", weights_only=False)["actor_state_dict"]["distribution.std_param"]
+    with torch.inference_mode():
+        torch.manual_seed(3)
+        draws = torch.stack([sampled(obs) - mean(obs) for _ in range(400)])
+        torch.manual_seed(3)
+        again = sampled(obs) - mean(obs)
+    assert torch.equal(again, draws[0])  # the same seed, the same noise
+    torch.testing.assert_close(draws.std(dim=0), std.expand(2, -1), rtol=0.15, atol=0.0)  # the learned std
+    assert draws.mean(dim=0).abs().max() < 0.25  # centred on the mean action
+
+    out = tmp_path / "eval"
+    argv = ["eval", "--checkpoint", str(run / "model_0.pt"), "--sample-actions", "--riser-heights", "0.05"]
+    argv += ["--episodes", "2", "--max-envs", "2", "--episode-length-s", "0.2", "--device", "cpu", "--out", str(out)]
+    assert main(argv) == 0
+    assert json.loads((out / "eval.json").read_text())["results"][0]["settings"]["actions"] == "sampled"
+    assert "actions: sampled from each policy's Gaussian" in (out / "eval.md").read_text()
+    # a TorchScript export holds only the mean: refused before any env is built
+    exported, _ = export_policy(run)
+    capsys.readouterr()
+    assert main(["eval", "--checkpoint", str(exported), "--sample-actions"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: --sample-actions needs rsl-rl checkpoints") and len(err.splitlines()) == 1
+
+
 def test_gate_summary_counts():
     from newton_stairs.evaluation import gate_summary
 

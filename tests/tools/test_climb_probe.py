@@ -19,7 +19,11 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
     assert report["top_height"] == pytest.approx(5 * 0.05) and report["stair_half_width"] == pytest.approx(0.75)
     # three steps from the spawn, 1.5 m before the first riser: nobody is on the landing yet
     assert report["latched"] == []
-    assert "climbed latched in 0 of 2 worlds" in capsys.readouterr().out
+    # how far each base got in those three steps: near the spawn (x = 0), nobody ended early
+    assert len(report["furthest_base_x"]) == 2 and all(abs(x) < 0.2 for x in report["furthest_base_x"])
+    assert report["ended_early"] == [False, False] and report["first_riser_x"] == pytest.approx(1.5)
+    printed = capsys.readouterr().out
+    assert "climbed latched in 0 of 2 worlds" in printed and "0 of 2 episodes ended early" in printed
 
 
 @pytest.mark.parametrize(
@@ -28,6 +32,7 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
         (["--checkpoint", "missing.pt"], "--checkpoint"),
         (["--checkpoint", str(SHIPPED), "--riser-height", "0.6"], "--riser-height"),
         (["--checkpoint", str(SHIPPED), "--worlds", "0"], "--worlds"),
+        (["--checkpoint", str(SHIPPED), "--sample-actions"], "--sample-actions"),
     ],
 )
 def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path, run_tool):

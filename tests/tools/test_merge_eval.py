@@ -101,4 +101,4 @@ def test_merged_header_names_every_device_and_episode_count(tmp_path, merge_eval
     b = report(tmp_path, "b", [result("ppo/seed1", "ppo", (2, 1, 0), settings=cpu)])
     header = merge_eval.main(merge_eval.Args(reports=(a, b), out=tmp_path / "m"))[1].read_text().splitlines()[2]
     assert header.startswith("1000 / 200 episodes per height and policy, 20.0 s each")
-    assert "seed 0," in header and "worlds on cuda:0 / cpu." in header
+    assert "seed 0," in header and "worlds on cuda:0 / cpu; actions: each policy's mean." in header
