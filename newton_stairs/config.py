@@ -31,6 +31,20 @@ class ConfigError(Exception):
         super().__init__(f"{field} {message}")
 
 
+def tool_main(main, args_type) -> None:
+    """The ``__main__`` of a ``tools/`` script: ``main(tyro.cli(args_type))``; a ConfigError becomes the one line
+    ``error: --<field>: <message>`` on stderr and exit code 2."""
+    import sys
+
+    import tyro
+
+    try:
+        main(tyro.cli(args_type))
+    except ConfigError as err:
+        print(f"error: --{err.field.replace('_', '-')}: {err.message}", file=sys.stderr)
+        raise SystemExit(2) from None
+
+
 def check(condition: bool, field: str, message: str) -> None:
     """Raises :class:`ConfigError` for ``field`` unless ``condition`` holds."""
     if not condition:

@@ -260,7 +260,7 @@ OPTIMIZER_KEY = "optimizer_state_dict"
 
 
 def slim_checkpoint(src: Path, dst: Path) -> tuple[int, int]:
-    """Writes ``src`` without its optimizer state(s) to ``dst`` (atomically; ``dst`` may be ``src``): the
+    """Writes ``src`` without the policy's optimizer state to ``dst`` (atomically; ``dst`` may be ``src``): the
     weights, iteration and infos that evaluation, export, a teacher and a resume need, at a third of the
     size, for committing. A run resumed from it restarts Adam's moments. Returns (bytes before, after)."""
     import torch
@@ -271,7 +271,7 @@ def slim_checkpoint(src: Path, dst: Path) -> tuple[int, int]:
     check(isinstance(saved, dict) and "actor_state_dict" in saved, "checkpoint",
           f"{src} is not an rsl-rl checkpoint (no actor_state_dict)")  # fmt: skip
     before = src.stat().st_size
-    slim = {k: v for k, v in saved.items() if k not in (OPTIMIZER_KEY, "rnd_optimizer_state_dict")}
+    slim = {k: v for k, v in saved.items() if k != OPTIMIZER_KEY}
     tmp = dst.with_name(dst.name + ".tmp")
     torch.save(slim, tmp)
     os.replace(tmp, dst)

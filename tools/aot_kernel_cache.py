@@ -24,15 +24,12 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import lzma
-import sys
 import tarfile
 import tempfile
 import time
 from pathlib import Path
 
-import tyro
-
-from newton_stairs.config import TASKS, ConfigError, check
+from newton_stairs.config import TASKS, check, tool_main
 
 TASK_NAMES = ("wheeled-stairs-teacher", "wheeled-stairs", "biped-stairs")
 
@@ -187,8 +184,4 @@ def main(args: Args) -> None:
 
 
 if __name__ == "__main__":
-    try:
-        main(tyro.cli(Args))
-    except ConfigError as err:
-        print(f"error: --{err.field}: {err.message}", file=sys.stderr)
-        raise SystemExit(2) from None
+    tool_main(main, Args)

@@ -17,12 +17,9 @@ from __future__ import annotations
 import dataclasses
 import fnmatch
 import json
-import sys
 from pathlib import Path
 
-import tyro
-
-from newton_stairs.config import RISER_HEIGHT_RANGE, ConfigError, check, check_length
+from newton_stairs.config import RISER_HEIGHT_RANGE, check, check_length, tool_main
 
 
 @dataclasses.dataclass(frozen=True)
@@ -152,8 +149,4 @@ def main(args: Args) -> None:
 
 
 if __name__ == "__main__":
-    try:
-        main(tyro.cli(Args))
-    except ConfigError as err:
-        print(f"error: --{err.field.replace('_', '-')}: {err.message}", file=sys.stderr)
-        raise SystemExit(2) from None
+    tool_main(main, Args)

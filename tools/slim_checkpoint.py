@@ -10,12 +10,11 @@ The weights, the iteration and the infos stay: evaluation, export, a frozen teac
 from __future__ import annotations
 
 import dataclasses
-import sys
 from pathlib import Path
 
 import tyro
 
-from newton_stairs.config import ConfigError, check
+from newton_stairs.config import check, tool_main
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,8 +40,4 @@ def main(args: Args) -> None:
 
 
 if __name__ == "__main__":
-    try:
-        main(tyro.cli(Args))
-    except ConfigError as err:
-        print(f"error: --{err.field.replace('_', '-')}: {err.message}", file=sys.stderr)
-        raise SystemExit(2) from None
+    tool_main(main, Args)
