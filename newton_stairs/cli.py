@@ -251,6 +251,7 @@ def eval_cmd(
     lin_vel_x_range: tuple[float, float] | None = DEFAULT_EVAL.lin_vel_x_range,
     episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
     max_envs: int = DEFAULT_EVAL.max_envs,
+    wall_height: float | None = DEFAULT_EVAL.wall_height,
     sample_actions: bool = DEFAULT_EVAL.sample_actions,
     gate_trace_height: float | None = None,
 ) -> int:
@@ -274,6 +275,7 @@ def eval_cmd(
         lin_vel_x_range: Forward speed commands [m/s]; default: the task's forward range.
         episode_length_s: Episode length [s]; default: the task's.
         max_envs: Parallel worlds at most.
+        wall_height: Side walls above the landing [m]; default: the task's (0.5); 0 opens the sides.
         sample_actions: Sample each action from the policy's Gaussian (its learned std, as in training) instead
             of acting with its mean; rsl-rl checkpoints only (a TorchScript export holds only the mean).
         gate_trace_height: Riser height [m] of one more episode per policy, recorded per control step: wheel
@@ -305,6 +307,7 @@ def eval_cmd(
         lin_vel_x_range=lin_vel_x_range,
         episode_length_s=episode_length_s,
         max_envs=max_envs,
+        wall_height=wall_height,
         sample_actions=sample_actions,
     )
     names = policy_name or (None,) * len(checkpoint)

@@ -224,6 +224,9 @@ class EvalCfg:
     """None keeps the task's (20 s)."""
     max_envs: int = 4096
     """Parallel worlds at most; fewer when height x episodes is smaller."""
+    wall_height: float | None = None
+    """Side walls above the landing [m]; None keeps the task's (0.5 m; a run trained before the walls existed
+    is rebuilt with them too), 0 opens the sides as before ``1f7c948``."""
     sample_actions: bool = False
     """Sample every action from the policy's Gaussian (its learned std, as in training; torch seeded with
     ``seed``) instead of acting with its mean, the default and how a deployed policy acts. Needs rsl-rl
@@ -244,6 +247,11 @@ class EvalCfg:
             self.episode_length_s is None or self.episode_length_s > 0,
             "episode_length_s",
             f"must be > 0, got {self.episode_length_s}",
+        )
+        check(
+            self.wall_height is None or self.wall_height >= 0,
+            "wall_height",
+            f"must be >= 0 (0: no walls), got {self.wall_height}",
         )
         check(
             self.max_envs >= len(self.riser_heights),
@@ -278,6 +286,7 @@ def eval_env_cfg(task_cfg: EnvCfg, cfg: EvalCfg) -> EnvCfg:
         num_steps=cfg.num_steps if cfg.num_steps is not None else t.num_steps,
         curriculum=False,
         init_level_max=0,
+        wall_height=t.wall_height if cfg.wall_height is None else cfg.wall_height,
     )
     return dataclasses.replace(
         task_cfg,
@@ -661,6 +670,7 @@ def evaluate_policies(
             "num_steps": env_cfg.terrain.num_steps,
             "tread_depth": cfg.tread_depth,
             "seed": cfg.seed,
+            "wall_height": env_cfg.terrain.wall_height,
             "actions": "sampled" if cfg.sample_actions else "mean",
         }
         results.append(
@@ -1062,13 +1072,14 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
     # reports written before the setting existed acted with the mean
     actions = s.get("actions", "mean").replace("None", "mean").replace("mean", "each policy's mean")
     actions = actions.replace("sampled", "sampled from each policy's Gaussian, as in training")
+    walls = "" if "wall_height" not in s else f", side walls {s['wall_height']} m above the landing (0: none)"
     lines = [
         "# Stair evaluation",
         "",
         f"{s.get('episodes_per_height')} episodes per height and policy, {s.get('episode_length_s')} s each, "
         f"forward command {s.get('lin_vel_x_range')} m/s, {s.get('num_steps')} riser(s) with "
-        f"{s.get('tread_depth')} m treads, seed {s.get('seed')}, {s.get('num_envs')} worlds on {s.get('device')}; "
-        f"actions: {actions}. "
+        f"{s.get('tread_depth')} m treads{walls}, seed {s.get('seed')}, {s.get('num_envs')} worlds on "
+        f"{s.get('device')}; actions: {actions}. "
         "Success: climbed onto the top landing (base past the last riser, every wheel or foot on the landing) "
         "and no fall until the time-out.",
         "",

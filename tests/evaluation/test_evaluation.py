@@ -189,6 +189,7 @@ def test_world_quotas_split_each_heights_episodes_evenly():
         ({"tread_depth": 0.6}, "tread_depth"),
         ({"lin_vel_x_range": (0.0, 1.0)}, "lin_vel_x_range"),
         ({"max_envs": 2}, "max_envs"),
+        ({"wall_height": -0.1}, "wall_height"),
     ],
 )
 def test_bad_eval_settings_name_their_flag(kwargs, field):
@@ -200,6 +201,19 @@ def test_bad_eval_settings_name_their_flag(kwargs, field):
 # --------------------------------------------------------------------------------------------------
 # bisection for the maximum single-step height
 # --------------------------------------------------------------------------------------------------
+
+
+def test_eval_terrain_keeps_the_tasks_walls_unless_told():
+    from newton_stairs.config import wheeled_stairs
+    from newton_stairs.evaluation import eval_env_cfg
+    from newton_stairs.terrain import StairTerrain
+
+    task = wheeled_stairs()
+    kept = eval_env_cfg(task, EvalCfg(riser_heights=(0.05,)))
+    assert kept.terrain.wall_height == task.terrain.wall_height > 0
+    opened = eval_env_cfg(task, EvalCfg(riser_heights=(0.05,), wall_height=0.0))
+    assert "wall_0" in StairTerrain(kept.terrain).box_names
+    assert "wall_0" not in StairTerrain(opened.terrain).box_names
 
 
 def test_bisection_finds_a_sharp_threshold_within_tolerance():
@@ -361,7 +375,8 @@ def test_sampled_actions_follow_the_policy_std_and_repeat_with_the_seed(tmp_path
     argv += ["--episodes", "2", "--max-envs", "2", "--episode-length-s", "0.2", "--device", "cpu", "--out", str(out)]
     assert main(argv) == 0
     assert json.loads((out / "eval.json").read_text())["results"][0]["settings"]["actions"] == "sampled"
-    assert "actions: sampled from each policy's Gaussian" in (out / "eval.md").read_text()
+    markdown = (out / "eval.md").read_text()
+    assert "actions: sampled from each policy's Gaussian" in markdown and "side walls 0.5 m above" in markdown
     # a TorchScript export holds only the mean: refused before any env is built
     exported, _ = export_policy(run)
     capsys.readouterr()
