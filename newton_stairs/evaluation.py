@@ -635,6 +635,8 @@ def evaluate_policies(
 
     from newton_stairs.env import StairsEnv
 
+    in_memory = [s.name for s in specs if cfg.sample_actions and s.policy is not None]
+    check(not in_memory, "sample_actions", f"needs checkpoint files; in-memory policies: {', '.join(in_memory)}")
     levels, quotas = world_quotas(cfg.num_envs, len(cfg.riser_heights), cfg.episodes)
     envs: dict[EnvCfg, StairsEnv] = {}
     results = []
@@ -647,8 +649,6 @@ def evaluate_policies(
             progress(
                 f"evaluating {spec.name} on {env_cfg.task}: {cfg.episodes} episodes per height, {env.num_envs} worlds"
             )
-        check(not (cfg.sample_actions and spec.policy is not None), "sample_actions",
-              f"needs a checkpoint file; {spec.name} is an in-memory policy")  # fmt: skip
         if spec.policy is not None:
             policy = as_policy(spec.policy)
         else:

@@ -51,7 +51,9 @@ def probe(args: Args) -> dict:
     spec = checkpoint_spec(args.checkpoint)
     cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
     env = StairsEnv(dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds), "cpu")
-    policy = load_policy(spec.checkpoint, env, sample=args.sample_actions)
+    # the keyword only when asked: the probe also runs against an env of a commit whose load_policy lacks it
+    options = {"sample": True} if args.sample_actions else {}
+    policy = load_policy(spec.checkpoint, env, **options)
     torch.manual_seed(0)
     # the wheels / feet, found as the env finds them, but here, so the probe also runs against an env of a
     # commit before the env had them (e.g. bbc84e6, the rule without the feet)

@@ -203,6 +203,14 @@ def test_bad_eval_settings_name_their_flag(kwargs, field):
 # --------------------------------------------------------------------------------------------------
 
 
+def test_sampling_an_in_memory_policy_is_refused_before_any_env_is_built():
+    from newton_stairs.evaluation import PolicySpec, evaluate_policies
+
+    spec = PolicySpec("zero", wheeled_stairs(), policy=lambda obs: None)
+    with pytest.raises(ConfigError, match="sample_actions needs checkpoint files; in-memory policies: zero"):
+        evaluate_policies([spec], EvalCfg(riser_heights=(0.05,), episodes=1, sample_actions=True))
+
+
 def test_eval_terrain_keeps_the_tasks_walls_unless_told():
     from newton_stairs.config import wheeled_stairs
     from newton_stairs.evaluation import eval_env_cfg
