@@ -44,3 +44,17 @@ def pose_is_upright(
     cos_tilt = -projected_gravity(wp.transform_get_rotation(base_pose))[2]
     height = wp.transform_get_translation(base_pose)[2] - terrain_z
     return cos_tilt >= cos_max_tilt and height >= min_base_height
+
+
+@wp.func
+def heading_cos_sin(rotation: wp.quat) -> wp.vec2:
+    """(cos, sin) of the base's heading (yaw): the direction of its x axis projected on the ground plane.
+
+    Computed from the rotated x axis rather than Euler angles, so it is defined for any tilt short of the
+    x axis pointing straight up or down, where it falls back to heading 0 (1, 0).
+    """
+    forward = wp.quat_rotate(rotation, wp.vec3(1.0, 0.0, 0.0))
+    norm = wp.sqrt(forward[0] * forward[0] + forward[1] * forward[1])
+    if norm > 1.0e-6:
+        return wp.vec2(forward[0] / norm, forward[1] / norm)
+    return wp.vec2(1.0, 0.0)

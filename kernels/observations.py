@@ -11,6 +11,9 @@ Terms (``OBS_TERMS``), raw units before scaling:
 - ``base_lin_vel_b`` (3) [m/s], ``base_ang_vel_b`` (3) [rad/s]: base velocity rotated into the base frame.
 - ``projected_gravity_b`` (3) [-]: unit gravity direction in the base frame.
 - ``commands`` (C) [m/s, m/s, rad/s]: as given (vx, vy, yaw rate).
+- ``commands_b`` (3) [m/s, m/s, rad/s]: a world-frame velocity command (vx, vy) rotated into the base's
+  heading (yaw) frame, the yaw rate as given: what the policy needs to follow a world-frame command
+  (the rewards' ``command_frame="world"``).
 - ``joint_pos_rel`` (J) [rad]: joint_pos - joint_default_pos. ``joint_vel`` (J) [rad/s].
 - ``last_actions`` (A) [-]. ``height_scan`` (R) [m]: the height-scan kernel's base_z - terrain_z.
 
@@ -39,7 +42,7 @@ import numpy as np
 import warp as wp
 
 from ._checks import check_array, check_mask, check_non_negative
-from ._math import projected_gravity, world_is_active
+from ._math import heading_cos_sin, projected_gravity, world_is_active
 
 OBS_TERMS = (
     "base_lin_vel_b",
@@ -50,10 +53,12 @@ OBS_TERMS = (
     "joint_vel",
     "last_actions",
     "height_scan",
+    "commands_b",
 )
 """Known term names; a term's index here is its kind code in the kernel."""
 
-_VECTOR_TERMS = ("base_lin_vel_b", "base_ang_vel_b", "projected_gravity_b")
+_VECTOR_TERMS = ("base_lin_vel_b", "base_ang_vel_b", "projected_gravity_b", "commands_b")
+"""Terms of exactly 3 columns that read the base pose; the first two also read the base velocity."""
 
 
 @dataclass(frozen=True)
@@ -186,8 +191,17 @@ def observation_value(
         raw = joint_vel[world, i]
     elif kind == 6:
         raw = last_actions[world, i]
-    else:
+    elif kind == 7:
         raw = height_scan[world, i]
+    else:
+        raw = commands[world, i]
+        if i < 2:
+            heading = heading_cos_sin(wp.transform_get_rotation(base_pose[world]))
+            cx = commands[world, 0]
+            cy = commands[world, 1]
+            raw = cx * heading[0] + cy * heading[1]
+            if i == 1:
+                raw = cy * heading[0] - cx * heading[1]
 
     params = column_params[column]
     value = raw - params[3]
@@ -341,10 +355,13 @@ def compute_observations(
         check_array(name, array, dtype, shape, device)
         return array
 
+    command_columns = layout.size("commands") or layout.size("commands_b")
+    if layout.size("commands") and layout.size("commands_b") and layout.size("commands") != 3:
+        raise ValueError(f"commands: commands_b reads 3 columns, the commands term has {layout.size('commands')}")
     inputs = [
         needed("base_pose", base_pose, wp.transform, None, _VECTOR_TERMS),
         needed("base_vel", base_vel, wp.spatial_vector, None, _VECTOR_TERMS[:2]),
-        needed("commands", commands, wp.float32, layout.size("commands"), ("commands",)),
+        needed("commands", commands, wp.float32, command_columns, ("commands", "commands_b")),
         needed("joint_pos", joint_pos, wp.float32, layout.size("joint_pos_rel"), ("joint_pos_rel",)),
         needed(
             "joint_default_pos",

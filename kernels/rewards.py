@@ -11,7 +11,11 @@ per-step bookkeeping kernel (feet air time, last actions, last joint velocities,
 Term definitions (prior-knowledge seed, ``PRIOR_KNOWLEDGE_TERMS``):
 
 - ``track_lin_vel_xy_exp`` = exp(-||cmd_xy - v_xy||^2 / sigma), eq. 2, v in the base frame (the state's
-  v^b; Newton's COM velocity rotated into the base frame), sigma = 0.25 (m/s)^2.
+  v^b; Newton's COM velocity rotated into the base frame), sigma = 0.25 (m/s)^2. With
+  ``command_frame="world"`` cmd_xy is a world-frame velocity and v_xy the world-frame COM velocity: a
+  base-frame command is met by driving in a circle at the commanded speed, a world-frame one only by
+  moving in the commanded direction (the policy sees it rotated into its heading frame, the observation
+  term ``commands_b``).
 - ``track_ang_vel_z_exp`` = exp(-(cmd_yaw - omega_z)^2 / sigma), eq. 2, omega in the base frame.
 - ``joint_torque_l2`` = sum_i tau_i^2 [N^2 m^2] (default torque term) or ``joint_torque_sum_sq`` =
   (sum_i tau_i)^2, eq. 3 exactly as printed (``-||sum_i tau_i||^2``). The default is the usual sum of
@@ -89,6 +93,9 @@ TORQUE_TERMS = ("joint_torque_l2", "joint_torque_sum_sq")
 
 NO_FLY_MODES = ("at_least_one", "exactly_one")
 
+COMMAND_FRAMES = ("base", "world")
+"""Frames of the linear velocity command for ``track_lin_vel_xy_exp``."""
+
 CONTACT_GUIDED_TERMS = (
     "track_lin_vel_xy_exp",
     "track_ang_vel_z_exp",
@@ -106,13 +113,18 @@ def prior_knowledge_term_names(torque_term: str = "joint_torque_l2") -> tuple[st
 
 
 @wp.func
-def track_velocity_terms(base_pose: wp.transform, base_vel: wp.spatial_vector, command: wp.vec3, sigma: float):
-    """(track_lin_vel_xy_exp, track_ang_vel_z_exp), eq. 2, in the base frame."""
+def track_velocity_terms(
+    base_pose: wp.transform, base_vel: wp.spatial_vector, command: wp.vec3, sigma: float, world_frame: int
+):
+    """(track_lin_vel_xy_exp, track_ang_vel_z_exp), eq. 2; the linear command in the base frame, or with
+    ``world_frame`` in the world frame (compared with the world xy velocity); the yaw rate in the base frame."""
     rotation = wp.transform_get_rotation(base_pose)
-    lin_b = wp.quat_rotate_inv(rotation, wp.spatial_top(base_vel))
+    lin = wp.spatial_top(base_vel)
+    if world_frame == 0:
+        lin = wp.quat_rotate_inv(rotation, lin)
     ang_b = wp.quat_rotate_inv(rotation, wp.spatial_bottom(base_vel))
-    ex = command[0] - lin_b[0]
-    ey = command[1] - lin_b[1]
+    ex = command[0] - lin[0]
+    ey = command[1] - lin[1]
     ez = command[2] - ang_b[2]
     return wp.exp(-(ex * ex + ey * ey) / sigma), wp.exp(-(ez * ez) / sigma)
 
@@ -154,6 +166,7 @@ def compute_prior_knowledge_rewards_kernel(
     air_time_target: float,
     torque_sum_sq: int,
     no_fly_exactly_one: int,
+    world_frame: int,
     mask: wp.array[wp.int32],
     # outputs
     terms: wp.array2d[float],
@@ -163,12 +176,14 @@ def compute_prior_knowledge_rewards_kernel(
 
     Launch with dim=(world_count,).
     base_pose: world frame, (world_count,). base_vel: [m/s, rad/s], world frame, linear first, (world_count,).
-    commands: (world_count, 3) [vx m/s, vy m/s, yaw rate rad/s], base frame.
+    commands: (world_count, 3) [vx m/s, vy m/s, yaw rate rad/s]; vx, vy in the base frame, or with
+    world_frame = 1 in the world frame; the yaw rate about the base z axis.
     joint_torque [N m], joint_q [rad], joint_qd, last_joint_qd [rad/s], soft_lower, soft_upper [rad]:
     (world_count, joint_count). foot_force [N] and feet_air_time [s]: (world_count, foot_count).
     actions, last_actions: (world_count, action_count). weights: (8,).
     sigma [(m/s)^2], dt [s] (control step), contact_threshold [N], air_time_target [s].
     torque_sum_sq: 1 = eq. 3 as printed, 0 = sum of squares. no_fly_exactly_one: 1 = exactly one foot.
+    world_frame: 1 = the linear command is a world-frame velocity.
     terms: (world_count, 8) raw term values in ``PRIOR_KNOWLEDGE_TERMS`` order. total: (world_count,).
     """
     world = wp.tid()
@@ -176,7 +191,7 @@ def compute_prior_knowledge_rewards_kernel(
         return
 
     command = wp.vec3(commands[world, 0], commands[world, 1], commands[world, 2])
-    lin_track, ang_track = track_velocity_terms(base_pose[world], base_vel[world], command, sigma)
+    lin_track, ang_track = track_velocity_terms(base_pose[world], base_vel[world], command, sigma, world_frame)
 
     # wp.float32(0.0) declares a mutable (dynamic) Warp variable; a bare 0.0 literal (what ruff's
     # UP018 turns float(0.0) into) is a constant that Warp refuses to update inside a loop.
@@ -235,6 +250,7 @@ def compute_contact_guided_rewards_kernel(
     weights: wp.array[float],
     sigma: float,
     base_height_target: float,
+    world_frame: int,
     mask: wp.array[wp.int32],
     # outputs
     terms: wp.array2d[float],
@@ -245,7 +261,7 @@ def compute_contact_guided_rewards_kernel(
     Launch with dim=(world_count,).
     base_pose, base_vel, commands: as ``compute_prior_knowledge_rewards_kernel``.
     terrain_z: [m], world frame, terrain height under the base, (world_count,). weights: (5,).
-    sigma [(m/s)^2]; base_height_target [m] above the terrain.
+    sigma [(m/s)^2]; base_height_target [m] above the terrain. world_frame: as there.
     terms: (world_count, 5) in ``CONTACT_GUIDED_TERMS`` order. total: (world_count,).
     """
     world = wp.tid()
@@ -253,7 +269,7 @@ def compute_contact_guided_rewards_kernel(
         return
     pose = base_pose[world]
     command = wp.vec3(commands[world, 0], commands[world, 1], commands[world, 2])
-    lin_track, ang_track = track_velocity_terms(pose, base_vel[world], command, sigma)
+    lin_track, ang_track = track_velocity_terms(pose, base_vel[world], command, sigma, world_frame)
     rotation = wp.transform_get_rotation(pose)
     gravity_b = projected_gravity(rotation)
     ang_b = wp.quat_rotate_inv(rotation, wp.spatial_bottom(base_vel[world]))
@@ -400,13 +416,15 @@ def compute_prior_knowledge_rewards(
     air_time_target: float = 0.5,
     torque_term: Literal["joint_torque_l2", "joint_torque_sum_sq"] = "joint_torque_l2",
     no_fly: Literal["at_least_one", "exactly_one"] = "at_least_one",
+    command_frame: Literal["base", "world"] = "base",
     mask: wp.array | None = None,
 ) -> None:
     """Prior-knowledge reward terms (eqs. 2-8) into ``terms`` (world_count, 8) and ``total`` (eq. 1).
 
     Column order: ``prior_knowledge_term_names(torque_term)``. Shapes and units as in the kernel's
     docstring; ``feet_air_time`` and ``last_*`` are the bookkeeping state that ``update_reward_state``
-    advances after this call. dt: control step [s]. mask: optional int32 (world_count,); 0 = not written.
+    advances after this call. dt: control step [s]. command_frame: the frame of the commands' vx, vy
+    (``COMMAND_FRAMES``). mask: optional int32 (world_count,); 0 = not written.
     """
     world_count, device = _check_base(base_pose, base_vel, commands, mask)
     _, joint_count = check_array("joint_torque", joint_torque, wp.float32, (world_count, None), device)
@@ -429,6 +447,7 @@ def compute_prior_knowledge_rewards(
     air_time_target = check_non_negative("air_time_target", air_time_target)
     check_choice("torque_term", torque_term, TORQUE_TERMS)
     check_choice("no_fly", no_fly, NO_FLY_MODES)
+    check_choice("command_frame", command_frame, COMMAND_FRAMES)
     if world_count == 0:
         return
     wp.launch(
@@ -455,6 +474,7 @@ def compute_prior_knowledge_rewards(
             air_time_target,
             TORQUE_TERMS.index(torque_term),
             NO_FLY_MODES.index(no_fly),
+            COMMAND_FRAMES.index(command_frame),
             mask,
         ],
         outputs=[terms, total],
@@ -473,25 +493,29 @@ def compute_contact_guided_rewards(
     total: wp.array,
     base_height_target: float,
     sigma: float = 0.25,
+    command_frame: Literal["base", "world"] = "base",
     mask: wp.array | None = None,
 ) -> None:
     """Contact-guided minimal reward: ``terms`` (world_count, 5) in ``CONTACT_GUIDED_TERMS`` order, ``total``.
 
     terrain_z: ``wp.array[float]`` (world_count,) [m], world frame (``compute_terrain_height``).
     base_height_target: [m] above the terrain under the base. sigma: [(m/s)^2]; the seed gives none, so
-    the prior-knowledge value 0.25 is the default. mask: optional int32 (world_count,); 0 = not written.
+    the prior-knowledge value 0.25 is the default. command_frame: as ``compute_prior_knowledge_rewards``.
+    mask: optional int32 (world_count,); 0 = not written.
     """
     world_count, device = _check_base(base_pose, base_vel, commands, mask)
     check_array("terrain_z", terrain_z, wp.float32, (world_count,), device)
     _check_outputs(weights, terms, total, world_count, len(CONTACT_GUIDED_TERMS), device)
     sigma = check_positive("sigma", sigma)
     base_height_target = check_finite("base_height_target", base_height_target)
+    check_choice("command_frame", command_frame, COMMAND_FRAMES)
     if world_count == 0:
         return
+    frame = COMMAND_FRAMES.index(command_frame)
     wp.launch(
         compute_contact_guided_rewards_kernel,
         dim=world_count,
-        inputs=[base_pose, base_vel, commands, terrain_z, weights, sigma, base_height_target, mask],
+        inputs=[base_pose, base_vel, commands, terrain_z, weights, sigma, base_height_target, frame, mask],
         outputs=[terms, total],
         device=device,
     )

@@ -193,6 +193,11 @@ class TerrainCfg:
 class CommandCfg:
     """Base velocity commands, one per episode, and the prior-knowledge seed's command curriculum."""
 
+    frame: Literal["base", "world"] = "world"
+    """Frame of the linear velocity command that the tracking reward compares: "world" (the stairs run
+    along world +x; the policy sees the command rotated into its heading frame, ``commands_b``) or "base"
+    (the base frame, which a wheeled robot meets by driving in a circle beside the stairs; runs saved
+    before this field existed load as "base")."""
     lin_vel_x_range: tuple[float, float] = (0.3, 1.0)
     """Initial forward speed range [m/s]."""
     lin_vel_y_range: tuple[float, float] = (0.0, 0.0)
@@ -208,6 +213,7 @@ class CommandCfg:
     """Bounds the curriculum never widens past [m/s]."""
 
     def __post_init__(self):
+        check(self.frame in ("base", "world"), "commands.frame", f"must be 'base' or 'world', got {self.frame!r}")
         for name in ("lin_vel_x_range", "lin_vel_y_range", "yaw_rate_range", "lin_vel_x_limit"):
             lo, hi = getattr(self, name)
             check(lo <= hi, f"commands.{name}", f"must have lo <= hi, got {(lo, hi)}")

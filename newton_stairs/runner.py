@@ -325,7 +325,10 @@ def load_run_config(run_dir: Path) -> tuple[TrainCfg, EnvCfg]:
     if train_raw["teacher_checkpoint"] is not None and not train_raw["teacher_checkpoint"].is_file():
         train_raw["teacher_checkpoint"] = None  # not needed to rebuild the student for export or evaluation
         train_raw["algo"] = "ppo"
-    return TrainCfg(**train_raw), _rebuild(TASKS[raw["env"]["task"]](), raw["env"])
+    env_raw = dict(raw["env"])
+    # runs saved before CommandCfg.frame existed tracked base-frame commands
+    env_raw["commands"] = {"frame": "base"} | env_raw.get("commands", {})
+    return TrainCfg(**train_raw), _rebuild(TASKS[raw["env"]["task"]](), env_raw)
 
 
 def export_policy(run_dir: Path, checkpoint: Path | None = None, out: Path | None = None) -> list[Path]:

@@ -8,6 +8,7 @@ import pytest
 from newton_stairs.config import (
     RISER_HEIGHT_RANGE,
     TREAD_DEPTH_RANGE,
+    CommandCfg,
     ConfigError,
     RobotCfg,
     SimCfg,
@@ -37,6 +38,13 @@ def test_invalid_sim_values_name_the_field(kwargs, field):
         SimCfg(**kwargs)
     assert err.value.field == field
     assert str(err.value).startswith(field)
+
+
+def test_command_frame_names_the_field():
+    assert CommandCfg().frame == "world"
+    with pytest.raises(ConfigError) as err:
+        CommandCfg(frame="heading")
+    assert err.value.field == "commands.frame" and "'base' or 'world'" in str(err.value)
 
 
 @pytest.mark.parametrize("value", [0.05, 0.2, 0.5])

@@ -7,8 +7,9 @@ Runs one episode per world (the evaluation's env: one staircase of ``--riser-hei
 the control step a world's flag latches, records its base (x past the last riser, y, z, the terrain height
 under it) and the position of each wheel or foot. A base far to the side (|y| beyond half the stair width)
 or feet below the top mean the rule counted a robot that did not climb. Also, for every world's episode, how
-far the base got (the furthest base x before the episode ended) and whether it ended early (a fall), to tell
-a robot that stands still from one that stalls at the first riser. Prints one line per latch, the counts and
+far the base got (the furthest base x before the episode ended), whether it ended early (a fall), to tell
+a robot that stands still from one that stalls at the first riser, and how much its heading turned in all
+(a robot that drives in circles turns many radians). Prints one line per latch, the counts and
 the furthest-x quantiles; ``--json`` writes them. Exit 2 on bad input.
 """
 
@@ -64,6 +65,7 @@ def probe(args: Args) -> dict:
     riser_x = env.last_riser_x.numpy()
     latched, ended = np.zeros(args.worlds, bool), np.zeros(args.worlds, bool)
     furthest, ended_early = np.full(args.worlds, -np.inf), np.zeros(args.worlds, bool)
+    turned, heading = np.zeros(args.worlds), None
     rows = []
     steps = env.max_episode_length if args.max_steps is None else min(args.max_steps, env.max_episode_length)
     with torch.inference_mode():
@@ -93,6 +95,11 @@ def probe(args: Args) -> dict:
             # a world that reset in this step shows its new episode's state: count its episode up to the last one
             going = ~ended & ~done
             furthest[going] = np.maximum(furthest[going], q[going, 0, 0])
+            x, y, z, w = q[:, 0, 3:].T
+            now = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+            if heading is not None:  # |change of heading| this step, wrapped to [-pi, pi)
+                turned[going] += np.abs((now - heading + np.pi) % (2 * np.pi) - np.pi)[going]
+            heading = now
             time_out = extras["time_outs"].cpu().numpy().astype(bool)
             ended_early |= ~ended & done & ~time_out
             ended |= done
@@ -109,6 +116,7 @@ def probe(args: Args) -> dict:
         "last_riser_x": level.last_riser_x,
         "latched": rows,
         "furthest_base_x": [float(x) for x in furthest],
+        "heading_turned": [float(t) for t in turned],
         "ended_early": [bool(e) for e in ended_early],
     }
 
@@ -145,6 +153,8 @@ def main(args: Args) -> None:
         f"furthest base x [m] (min, quartiles, max): {quantiles}; first riser at {report['first_riser_x']:.2f}, last "
         f"at {report['last_riser_x']:.2f}; {sum(report['ended_early'])} of {report['worlds']} episodes ended early"
     )
+    turned = np.quantile(report["heading_turned"], [0, 0.25, 0.5, 0.75, 1])
+    print(f"heading turned over the episode [rad] (min, quartiles, max): {', '.join(f'{t:.1f}' for t in turned)}")
     if args.json is not None:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(report, indent=1))

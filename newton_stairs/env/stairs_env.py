@@ -16,7 +16,8 @@ Warp buffers, so nothing is copied; they are overwritten by the next step.
 
 Observation groups (dimensions follow from the config):
 
-- ``policy``: base linear velocity (optional), angular velocity, projected gravity, commands, leg joint
+- ``policy``: base linear velocity (optional), angular velocity, projected gravity, commands (a world-frame
+  command rotated into the heading frame with ``commands.frame="world"``, the default), leg joint
   positions relative to default, joint velocities (legs only for the teacher task), last actions, and
   the height scan when ``obs.height_scan_px > 0``. Joints are in action order (legs first).
 - ``critic``: privileged: true base linear velocity and a height scan of ``obs.critic_scan_px``.
@@ -55,7 +56,7 @@ def policy_terms(cfg: EnvCfg, leg_count: int, joint_count: int, action_count: in
     terms += [
         ObsTerm("base_ang_vel_b", 3, 0.25, noise.get("base_ang_vel_b", 0.0)),
         ObsTerm("projected_gravity_b", 3, 1.0, noise.get("projected_gravity_b", 0.0)),
-        ObsTerm("commands", 3, 1.0),
+        ObsTerm("commands_b" if cfg.commands.frame == "world" else "commands", 3, 1.0),
         ObsTerm("joint_pos_rel", leg_count, 1.0, noise.get("joint_pos_rel", 0.0)),
         ObsTerm("joint_vel", joint_vel_count, 0.05, noise.get("joint_vel", 0.0)),
         ObsTerm("last_actions", action_count, 1.0),
@@ -418,7 +419,7 @@ class StairsEnv(VecEnv):
             rewards.compute_contact_guided_rewards(
                 base_pose=self.base_pose, base_vel=self.base_vel, commands=self.commands, terrain_z=self.terrain_z,
                 weights=self.reward_weights, terms=self.reward_values, total=self.reward,
-                base_height_target=self.base_height_target, sigma=r.sigma,
+                base_height_target=self.base_height_target, sigma=r.sigma, command_frame=self.cfg.commands.frame,
             )  # fmt: skip
         else:
             rewards.compute_prior_knowledge_rewards(
@@ -428,7 +429,7 @@ class StairsEnv(VecEnv):
                 foot_force=self.contact_norm, feet_air_time=self.feet_air_time, actions=self.applied,
                 last_actions=self.last_actions, weights=self.reward_weights, terms=self.reward_values,
                 total=self.reward, dt=self.dt, sigma=r.sigma, air_time_target=r.air_time_target,
-                torque_term=r.torque_term, no_fly=r.no_fly,
+                torque_term=r.torque_term, no_fly=r.no_fly, command_frame=self.cfg.commands.frame,
             )  # fmt: skip
 
     def _curricula(self) -> None:

@@ -149,3 +149,22 @@ def test_run_config_rebuilds_the_env_config_it_was_trained_with(teacher_run):
     custom = dataclasses.replace(biped_stairs(height_scan_px=0.25), num_envs=3)  # a P_x no preset has
     saved = json.loads(json.dumps(_jsonable(custom)))
     assert _rebuild(biped_stairs(), saved) == custom
+
+
+def test_run_config_saved_before_command_frames_loads_as_base_frame(teacher_run, tmp_path):
+    """A config.json without commands.frame (runs before it existed) tracked base-frame commands; a new
+    run's records its frame (world by default) and loads it back."""
+    import shutil
+
+    from newton_stairs.runner import load_run_config
+
+    _, env_cfg = load_run_config(teacher_run)
+    assert env_cfg.commands.frame == "world"
+    old = tmp_path / "old"
+    shutil.copytree(teacher_run, old)
+    raw = json.loads((old / "config.json").read_text())
+    del raw["env"]["commands"]["frame"]
+    (old / "config.json").write_text(json.dumps(raw))
+    _, old_cfg = load_run_config(old)
+    assert old_cfg.commands.frame == "base"
+    assert old_cfg.commands.lin_vel_x_range == env_cfg.commands.lin_vel_x_range

@@ -103,6 +103,45 @@ def _teleport(env, world, x, z_over_terrain=None, vx=0.0):
     qd[world, 0] = vx
 
 
+@pytest.mark.parametrize("frame", ["world", "base"])
+def test_command_frame_reaches_the_reward_and_the_policy(frame):
+    """A robot yawed +90 deg and driving along world +y: with world-frame commands the policy sees the +x
+    command rotated into its heading frame (to its right) and the tracking reward compares world velocity;
+    with base-frame commands both are as given."""
+    env = make(num_envs=2, commands=CommandCfg(frame=frame))
+    q = world_view(env, env.scene.state_0.joint_q)
+    qd = world_view(env, env.scene.state_0.joint_qd)
+    q[:, 3:7] = torch.tensor([0.0, 0.0, np.sin(np.pi / 4), np.cos(np.pi / 4)])
+    qd[:, :] = 0.0
+    qd[:, 1] = 0.5
+    env.step(torch.zeros(2, env.num_actions))
+    pose, vel = env.base_pose.numpy(), env.base_vel.numpy()
+    x, y, z, w = pose[:, 3:].T.astype(np.float64)
+    heading = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    assert np.all(np.abs(heading - np.pi / 2) < 0.2)
+    cmd = env.commands.numpy().astype(np.float64)
+    name = "commands_b" if frame == "world" else "commands"
+    seen = env.obs["policy"][:, env.layouts["policy"].slice(name)].numpy()
+    c, s = np.cos(heading), np.sin(heading)
+    want = (np.stack([cmd[:, 0] * c + cmd[:, 1] * s, cmd[:, 1] * c - cmd[:, 0] * s], 1) if frame == "world"
+            else cmd[:, :2])  # fmt: skip
+    np.testing.assert_allclose(seen[:, :2], want, atol=1e-5)
+    lin = vel[:, :3].astype(np.float64)
+    if frame == "base":  # R^T v with the base's full rotation
+        rotation = np.stack(
+            [
+                np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+                np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+                np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+            ],
+            axis=-2,
+        )
+        lin = np.einsum("nji,nj->ni", rotation, lin)
+    track = np.exp(-((cmd[:, :2] - lin[:, :2]) ** 2).sum(1) / env.cfg.rewards.sigma)
+    column = env.reward_terms.index("track_lin_vel_xy_exp")
+    np.testing.assert_allclose(env.reward_values.numpy()[:, column], track, rtol=1e-4, atol=1e-6)
+
+
 def test_terrain_curriculum_moves_levels_up_and_down():
     env = make(num_envs=2, terrain=TerrainCfg(init_level_max=3), episode_length_s=0.2)
     env.reset(levels=[3, 3])

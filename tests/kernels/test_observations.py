@@ -55,6 +55,12 @@ def reference(npref, layout, d):
         if "base_vel" in d:
             raw["base_lin_vel_b"] = npref.rotate_inv(q, d["base_vel"][:, :3])
             raw["base_ang_vel_b"] = npref.rotate_inv(q, d["base_vel"][:, 3:])
+        if "commands" in d:
+            forward = npref.quat_to_matrix(q)[:, :, 0]  # the base x axis in the world frame
+            heading = np.arctan2(forward[:, 1], forward[:, 0])
+            c, s = np.cos(heading), np.sin(heading)
+            cx, cy = d["commands"][:, 0].astype(np.float64), d["commands"][:, 1].astype(np.float64)
+            raw["commands_b"] = np.stack([cx * c + cy * s, cy * c - cx * s, d["commands"][:, 2]], axis=1)
     if "joint_pos" in d:
         raw["joint_pos_rel"] = d["joint_pos"].astype(np.float64) - d["joint_default_pos"]
     for term, key in (
@@ -92,7 +98,7 @@ def test_layout_offsets_from_sizes():
     assert [layout.slices[t.name] for t in layout.terms] == list(zip(offsets.tolist(), sizes, strict=True))
     assert layout.slice("joint_vel") == slice(20, 28)
     assert layout.size("height_scan") == RAYS and layout.size("nonexistent") == 0
-    assert tuple(t.name for t in layout.terms) == OBS_TERMS
+    assert tuple(t.name for t in layout.terms) == tuple(n for n in OBS_TERMS if n != "commands_b")
     assert ObsLayout([("commands", 3, 2.0, 0.1)]).terms[0] == ObsTerm("commands", 3, 2.0, 0.1)
 
 
@@ -102,6 +108,7 @@ def test_layout_offsets_from_sizes():
         ([("commands", 3), ("commands", 3)], "terms"),
         ([("base_height", 1)], "name"),
         ([("projected_gravity_b", 2)], "size"),
+        ([("commands_b", 2)], "size"),
         ([("joint_vel", -1)], "size"),
         ([("joint_vel", 8, 1.0, -0.1)], "noise"),
         ([("joint_vel", 8, 1.0, 0.0, 0.0)], "clip"),
@@ -120,6 +127,50 @@ def test_matches_reference(device, npref, world_count, per_column):
     layout = policy_layout()
     got = run(device, layout, d, per_column=per_column)
     np.testing.assert_allclose(got, reference(npref, layout, d), rtol=1e-5, atol=1e-6)
+
+
+def world_command_layout():
+    """The policy group of a world-frame command task: ``commands_b`` in place of ``commands``."""
+    return ObsLayout([t if t.name != "commands" else ObsTerm("commands_b", 3, 2.0) for t in policy_layout().terms])
+
+
+@pytest.mark.parametrize("per_column", [True, False])
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_commands_b_matches_reference(device, npref, world_count, per_column):
+    """A world-frame command rotated into the heading frame (tilted bases, any yaw), the rest unchanged."""
+    d = random_inputs(np.random.default_rng(100 + world_count), npref, world_count)
+    layout = world_command_layout()
+    got = run(device, layout, d, per_column=per_column)
+    np.testing.assert_allclose(got, reference(npref, layout, d), rtol=1e-5, atol=1e-5)
+
+
+def test_commands_b_hand_values(device, npref):
+    """World command (1, 0.5) m/s, yaw rate 0.3: facing +x it reads as given; yawed +90 deg the +x command is
+    to its right (-y); yawed 180 deg it is behind; pitched 0.5 rad it reads as given (heading only); pitched
+    straight up (no heading) it falls back to heading 0."""
+    quats = np.concatenate(
+        [
+            npref.quat_from_rpy(0.0, 0.0, 0.0),
+            npref.quat_from_rpy(0.0, 0.0, np.pi / 2),
+            npref.quat_from_rpy(0.0, 0.0, np.pi),
+            npref.quat_from_rpy(0.0, 0.5, 0.0),
+            npref.quat_from_rpy(0.0, -np.pi / 2, 0.0),
+        ]
+    )
+    n = len(quats)
+    pose = np.concatenate([np.zeros((n, 3)), quats], axis=1).astype(np.float32)
+    commands = np.tile(np.float32([1.0, 0.5, 0.3]), (n, 1))
+    got = run(device, ObsLayout([("commands_b", 3)]), {"base_pose": pose, "commands": commands})
+    want = [[1.0, 0.5, 0.3], [0.5, -1.0, 0.3], [-1.0, -0.5, 0.3], [1.0, 0.5, 0.3], [1.0, 0.5, 0.3]]
+    np.testing.assert_allclose(got, want, atol=2e-6)
+
+
+def test_commands_b_beside_commands_needs_three_columns(device):
+    layout = ObsLayout([("commands", 2), ("commands_b", 3)])
+    obs = wp.zeros((1, layout.obs_dim), dtype=float, device=device)
+    pose = wp.array(np.float32([[0, 0, 0, 0, 0, 0, 1]]), dtype=wp.transform, device=device)
+    with pytest.raises(ValueError, match="^commands: commands_b reads 3 columns, the commands term has 2"):
+        compute_observations(layout, obs, base_pose=pose, commands=wp.zeros((1, 2), dtype=float, device=device))
 
 
 def test_thread_layouts_agree_bitwise(device, npref):

@@ -46,18 +46,18 @@ def random_inputs(rng, npref, world_count, joints=8, feet=2, actions=8):
     return data
 
 
-def reference_tracking(npref, pose, vel, commands, sigma=0.25):
-    lin_b = npref.rotate_inv(pose[:, 3:], vel[:, :3])
+def reference_tracking(npref, pose, vel, commands, sigma=0.25, frame="base"):
+    lin_b = npref.rotate_inv(pose[:, 3:], vel[:, :3]) if frame == "base" else vel[:, :3].astype(np.float64)
     ang_b = npref.rotate_inv(pose[:, 3:], vel[:, 3:])
     lin = np.exp(-np.sum((commands[:, :2] - lin_b[:, :2]) ** 2, axis=1) / sigma)
     ang = np.exp(-((commands[:, 2] - ang_b[:, 2]) ** 2) / sigma)
     return lin, ang, ang_b
 
 
-def reference_prior(npref, d, torque_term="joint_torque_l2", no_fly="at_least_one", air_target=0.5):
+def reference_prior(npref, d, torque_term="joint_torque_l2", no_fly="at_least_one", air_target=0.5, frame="base"):
     """Eqs. 2-8 as documented in the module (positive magnitudes; weights carry the sign)."""
     g = {k: np.asarray(v, dtype=np.float64) for k, v in d.items()}
-    lin, ang, _ = reference_tracking(npref, g["base_pose"], g["base_vel"], g["commands"])
+    lin, ang, _ = reference_tracking(npref, g["base_pose"], g["base_vel"], g["commands"], frame=frame)
     tau = g["joint_torque"]
     torque = (tau**2).sum(1) if torque_term == "joint_torque_l2" else tau.sum(1) ** 2
     acc = (((g["joint_qd"] - g["last_joint_qd"]) / DT) ** 2).sum(1)
@@ -101,6 +101,15 @@ def test_prior_knowledge_matches_reference(device, npref, world_count, torque_te
     d = random_inputs(np.random.default_rng(world_count), npref, world_count)
     terms, total = run_prior(device, d, PRIOR_WEIGHTS, torque_term=torque_term, no_fly=no_fly)
     want = reference_prior(npref, d, torque_term, no_fly)
+    np.testing.assert_allclose(terms, want, rtol=2e-5, atol=1e-5)
+    np.testing.assert_allclose(total, want @ PRIOR_WEIGHTS.astype(np.float64), rtol=2e-5, atol=1e-4)
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_prior_knowledge_world_frame_matches_reference(device, npref, world_count):
+    d = random_inputs(np.random.default_rng(200 + world_count), npref, world_count)
+    terms, total = run_prior(device, d, PRIOR_WEIGHTS, command_frame="world")
+    want = reference_prior(npref, d, frame="world")
     np.testing.assert_allclose(terms, want, rtol=2e-5, atol=1e-5)
     np.testing.assert_allclose(total, want @ PRIOR_WEIGHTS.astype(np.float64), rtol=2e-5, atol=1e-4)
 
@@ -242,14 +251,14 @@ def test_strided_joint_views(device, npref):
     np.testing.assert_allclose(terms.numpy(), want, rtol=2e-5, atol=1e-5)
 
 
-def reference_contact_guided(npref, pose, vel, commands, terrain_z, target):
-    lin, ang, ang_b = reference_tracking(npref, pose, vel, commands)
+def reference_contact_guided(npref, pose, vel, commands, terrain_z, target, frame="base"):
+    lin, ang, ang_b = reference_tracking(npref, pose, vel, commands, frame=frame)
     gravity_b = npref.rotate_inv(pose[:, 3:], np.tile([0.0, 0.0, -1.0], (pose.shape[0], 1)))
     height = (pose[:, 2].astype(np.float64) - terrain_z - target) ** 2
     return np.stack([lin, ang, (gravity_b[:, :2] ** 2).sum(1), height, (ang_b[:, :2] ** 2).sum(1)], axis=1)
 
 
-def run_contact_guided(device, pose, vel, commands, terrain_z, weights, target=0.45, mask=None):
+def run_contact_guided(device, pose, vel, commands, terrain_z, weights, target=0.45, mask=None, frame="base"):
     world_count = pose.shape[0]
     terms = wp.array(np.full((world_count, 5), -7.0, np.float32), device=device)
     total = wp.array(np.full(world_count, -7.0, np.float32), device=device)
@@ -262,6 +271,7 @@ def run_contact_guided(device, pose, vel, commands, terrain_z, weights, target=0
         terms=terms,
         total=total,
         base_height_target=target,
+        command_frame=frame,
         mask=mask,
     )
     return terms.numpy(), total.numpy()
@@ -270,21 +280,40 @@ def run_contact_guided(device, pose, vel, commands, terrain_z, weights, target=0
 CONTACT_WEIGHTS = np.array([1.0, 0.5, -2.0, -10.0, -0.05], np.float32)
 
 
+@pytest.mark.parametrize("frame", ["base", "world"])
 @pytest.mark.parametrize("world_count", WORLD_COUNTS)
-def test_contact_guided_matches_reference(device, npref, world_count, world_mask):
+def test_contact_guided_matches_reference(device, npref, world_count, world_mask, frame):
     rng = np.random.default_rng(50 + world_count)
     pose = npref.random_poses(rng, world_count, max_tilt=0.6)
     vel = rng.normal(0.0, 0.7, (world_count, 6)).astype(np.float32)
     commands = rng.uniform(-1.0, 1.0, (world_count, 3)).astype(np.float32)
     terrain_z = rng.uniform(0.0, 0.45, world_count).astype(np.float32)
     mask_np, mask = world_mask(world_count, device)
-    terms, total = run_contact_guided(device, pose, vel, commands, terrain_z, CONTACT_WEIGHTS, mask=mask)
-    want = reference_contact_guided(npref, pose, vel, commands, terrain_z, 0.45)
+    terms, total = run_contact_guided(device, pose, vel, commands, terrain_z, CONTACT_WEIGHTS, mask=mask, frame=frame)
+    want = reference_contact_guided(npref, pose, vel, commands, terrain_z, 0.45, frame=frame)
     active = mask_np != 0
     np.testing.assert_allclose(terms[active], want[active], rtol=2e-5, atol=1e-6)
     np.testing.assert_allclose(total[active], (want @ CONTACT_WEIGHTS.astype(np.float64))[active], rtol=1e-4, atol=1e-5)
     np.testing.assert_array_equal(terms[~active], -7.0)
     assert CONTACT_GUIDED_TERMS[3] == "base_height_l2"
+
+
+def test_world_frame_command_is_not_met_by_driving_sideways(device):
+    """Command 0.6 m/s, robots moving at 0.6 m/s along their heading: facing +x both frames pay fully; yawed
+    +90 deg (driving along world +y, as on a circle) the base frame still pays fully, the world frame pays
+    exp(-(0.6^2 + 0.6^2) / 0.25); facing -x (driving away) it pays exp(-1.2^2 / 0.25)."""
+    yaw = np.array([0.0, np.pi / 2, np.pi])
+    pose = np.zeros((3, 7), np.float32)
+    pose[:, 2] = 0.45
+    pose[:, 5], pose[:, 6] = np.sin(yaw / 2), np.cos(yaw / 2)
+    vel = np.zeros((3, 6), np.float32)
+    vel[:, 0], vel[:, 1] = 0.6 * np.cos(yaw), 0.6 * np.sin(yaw)
+    commands = np.tile(np.float32([0.6, 0.0, 0.0]), (3, 1))
+    args = (device, pose, vel, commands, np.zeros(3, np.float32), np.ones(5, np.float32))
+    base, _ = run_contact_guided(*args, frame="base")
+    world, _ = run_contact_guided(*args, frame="world")
+    np.testing.assert_allclose(base[:, 0], 1.0, atol=1e-6)
+    np.testing.assert_allclose(world[:, 0], [1.0, np.exp(-0.72 / 0.25), np.exp(-1.44 / 0.25)], rtol=1e-5, atol=1e-7)
 
 
 def test_base_height_is_relative_to_terrain(device, npref):
@@ -409,6 +438,8 @@ def test_launcher_validation(device, npref):
         call(torque_term="joint_torque_abs")
     with pytest.raises(ValueError, match="^no_fly:"):
         call(no_fly="never")
+    with pytest.raises(ValueError, match="^command_frame:"):
+        call(command_frame="heading")
     with pytest.raises(ValueError, match="^last_actions: required when actions is given"):
         update_reward_state(dt=DT, actions=arrays["actions"])
     with pytest.raises(ValueError, match="^feet_air_time: nothing to update"):
@@ -430,6 +461,18 @@ def test_launcher_validation(device, npref):
             terms=wp.zeros((7, 5), dtype=float, device=device),
             total=out["total"],
             base_height_target=0.4,
+        )
+    with pytest.raises(ValueError, match="^command_frame:"):
+        compute_contact_guided_rewards(
+            base_pose=arrays["base_pose"],
+            base_vel=arrays["base_vel"],
+            commands=arrays["commands"],
+            terrain_z=wp.zeros(7, dtype=float, device=device),
+            weights=wp.zeros(5, dtype=float, device=device),
+            terms=wp.zeros((7, 5), dtype=float, device=device),
+            total=out["total"],
+            base_height_target=0.4,
+            command_frame="heading",
         )
 
 

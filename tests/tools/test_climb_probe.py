@@ -22,8 +22,11 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
     # how far each base got in those three steps: near the spawn (x = 0), nobody ended early
     assert len(report["furthest_base_x"]) == 2 and all(abs(x) < 0.2 for x in report["furthest_base_x"])
     assert report["ended_early"] == [False, False] and report["first_riser_x"] == pytest.approx(1.5)
+    # heading change summed over the two step-to-step differences: small, never negative
+    assert len(report["heading_turned"]) == 2 and all(0 <= t < 0.3 for t in report["heading_turned"])
     printed = capsys.readouterr().out
     assert "climbed latched in 0 of 2 worlds" in printed and "0 of 2 episodes ended early" in printed
+    assert "heading turned over the episode [rad]" in printed
 
 
 @pytest.mark.parametrize(
