@@ -16,7 +16,8 @@ b=${1:-.gpu_bundle}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cat "$b/part1/site.tar.xz.1" "$b/part2/site.tar.xz.2" > "$tmp/p12"
 limit=$(( 64 * 1024 * 1024 ))
-tracked=$(git ls-files -z | du -cb --files0-from=- 2>/dev/null | tail -1 | cut -f1)
+# what travels: the tracked files present in the working tree (du skips, and complains of, deleted ones)
+tracked=$(git ls-files -z | { du -cb --files0-from=- 2>/dev/null || true; } | tail -1 | cut -f1)
 room=$(( limit - tracked - 2 * 1024 * 1024 ))  # 2 MiB kept for untracked files and the stash scripts
 [ "$room" -gt $(( 4 * 1024 * 1024 )) ] || { echo "tracked files ($tracked B) leave no room in a 64 MiB call" >&2; exit 2; }
 size=$(stat -c %s "$tmp/p12")
