@@ -56,7 +56,8 @@ collect() {  # roots...: reports + logs of each (no .pt) in $phase.tgz; every ru
   # (SKIP_CHECKPOINTS: a regex of paths to leave out, e.g. a committed teacher) as one tar in 15 MiB pieces
   # (checkpoints.tar.part-*: `cat checkpoints.tar.part-* | tar -x`), so a call returns at most 8 files
   mkdir -p "$@"
-  tar -czf "$out/$phase.tgz" --exclude='*.pt' "$@" 2>/dev/null || true
+  # rsl-rl's git/*.diff records the device copy against its stale .git (NEWTON_STAIRS_COMMIT says the code)
+  tar -czf "$out/$phase.tgz" --exclude='*.pt' --exclude='*.diff' "$@" 2>/dev/null || true
   local newest
   newest=$(find "$@" -name 'model_*.pt' -printf '%h\n' | sort -u | while read -r d; do ls "$d"/model_*.pt | sort -V | tail -1; done \
     | grep -Ev "${SKIP_CHECKPOINTS:-^$}")
