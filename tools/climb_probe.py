@@ -9,8 +9,9 @@ under it) and the position of each wheel or foot. A base far to the side (|y| be
 or feet below the top mean the rule counted a robot that did not climb. Also, for every world's episode, how
 far the base got (the furthest base x before the episode ended), whether it ended early (a fall), to tell
 a robot that stands still from one that stalls at the first riser, and how much its heading turned in all
-(a robot that drives in circles turns many radians). Prints one line per latch, the counts and
-the furthest-x quantiles; ``--json`` writes them. Exit 2 on bad input.
+(a robot that drives in circles turns many radians). ``--sample-actions --sample-only 6 7`` samples only the
+wheel actions (the others act with the mean), to tell which action noise a policy relies on. Prints one line
+per latch, the counts and the furthest-x quantiles; ``--json`` writes them. Exit 2 on bad input.
 """
 
 from __future__ import annotations
@@ -39,6 +40,29 @@ class Args:
     """Also write the latches as JSON here."""
     sample_actions: bool = False
     """Sample actions from the policy's Gaussian (as in training; rsl-rl checkpoints) instead of its mean."""
+    sample_only: tuple[int, ...] = ()
+    """With --sample-actions: sample only these action indices (wheeled student: 0-5 legs, 6-7 wheels) and
+    act with the mean on the others, to tell which action noise a policy relies on; default all."""
+
+
+def _partly_sampled(mean_policy, checkpoint: Path, indices: tuple[int, ...], num_actions: int):
+    """obs -> the mean action plus the policy's Gaussian noise (its learned std) on ``indices`` only."""
+    import torch
+
+    actor = torch.load(checkpoint, map_location="cpu", weights_only=False)["actor_state_dict"]
+    check("distribution.std_param" in actor, "sample_only", f"{checkpoint} has no scalar std (distribution.std_param)")
+    std = actor["distribution.std_param"].float()
+    check(std.numel() == num_actions, "sample_only", f"std has {std.numel()} entries, the env {num_actions} actions")
+    check(max(indices) < num_actions, "sample_only", f"action indices must be < {num_actions}, got {indices}")
+    mask = torch.zeros(num_actions)
+    mask[list(indices)] = 1.0
+
+    def act(obs):
+        mean = mean_policy(obs)
+        scale = (std * mask).to(mean.device)
+        return mean + torch.randn(mean.shape, device=mean.device) * scale
+
+    return act
 
 
 def probe(args: Args) -> dict:
@@ -53,8 +77,10 @@ def probe(args: Args) -> dict:
     cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
     env = StairsEnv(dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds), "cpu")
     # the keyword only when asked: the probe also runs against an env of a commit whose load_policy lacks it
-    options = {"sample": True} if args.sample_actions else {}
+    options = {"sample": True} if args.sample_actions and not args.sample_only else {}
     policy = load_policy(spec.checkpoint, env, **options)
+    if args.sample_only:
+        policy = _partly_sampled(policy, args.checkpoint, args.sample_only, env.num_actions)
     torch.manual_seed(0)
     # the wheels / feet, found as the env finds them, but here, so the probe also runs against an env of a
     # commit before the env had them (e.g. bbc84e6, the rule without the feet)
@@ -111,7 +137,9 @@ def probe(args: Args) -> dict:
         "stair_half_width": level.width / 2,
         "worlds": args.worlds,
         "control_steps": steps,
-        "actions": "sampled" if args.sample_actions else "mean",
+        "actions": ("sampled" + (f" on {list(args.sample_only)}" if args.sample_only else ""))
+        if args.sample_actions
+        else "mean",
         "first_riser_x": level.first_riser_x,
         "last_riser_x": level.last_riser_x,
         "latched": rows,
@@ -127,6 +155,8 @@ def main(args: Args) -> None:
     check(args.worlds >= 1, "worlds", f"must be >= 1, got {args.worlds}")
     check(args.num_steps is None or args.num_steps >= 1, "num_steps", f"must be >= 1, got {args.num_steps}")
     check(args.max_steps is None or args.max_steps >= 1, "max_steps", f"must be >= 1, got {args.max_steps}")
+    check(not args.sample_only or args.sample_actions, "sample_only", "needs --sample-actions")
+    check(all(i >= 0 for i in args.sample_only), "sample_only", f"action indices must be >= 0, got {args.sample_only}")
     if args.sample_actions:
         from newton_stairs.evaluation import is_torchscript
 

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from newton_stairs.config import REPO_ROOT
+from newton_stairs.config import REPO_ROOT, ConfigError
 
 SHIPPED = REPO_ROOT / "policies" / "wheeled-ppo" / "policy.pt"
 
@@ -29,6 +29,21 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
     assert "heading turned over the episode [rad]" in printed
 
 
+def test_partly_sampled_adds_noise_only_on_the_chosen_actions(load_tool, tmp_path):
+    import torch
+
+    tool = load_tool("climb_probe")
+    checkpoint = tmp_path / "model_0.pt"
+    torch.save({"actor_state_dict": {"distribution.std_param": torch.tensor([0.5, 2.0, 1.0])}}, checkpoint)
+    act = tool._partly_sampled(lambda obs: torch.full((4000, 3), 0.25), checkpoint, (1,), 3)
+    torch.manual_seed(0)
+    actions = act(None)
+    assert torch.equal(actions[:, [0, 2]], torch.full((4000, 2), 0.25))  # the mean, untouched
+    assert abs(actions[:, 1].mean().item() - 0.25) < 0.1 and abs(actions[:, 1].std().item() - 2.0) < 0.1
+    with pytest.raises(ConfigError, match="action indices must be < 3"):
+        tool._partly_sampled(lambda obs: obs, checkpoint, (3,), 3)
+
+
 @pytest.mark.parametrize(
     ("flags", "field"),
     [
@@ -36,6 +51,7 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
         (["--checkpoint", str(SHIPPED), "--riser-height", "0.6"], "--riser-height"),
         (["--checkpoint", str(SHIPPED), "--worlds", "0"], "--worlds"),
         (["--checkpoint", str(SHIPPED), "--sample-actions"], "--sample-actions"),
+        (["--checkpoint", str(SHIPPED), "--sample-only", "6"], "--sample-only"),
     ],
 )
 def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path, run_tool):
