@@ -451,29 +451,26 @@ def test_launcher_validation(device, npref):
             mask=wp.zeros(7, dtype=wp.int32, device=device),
             episode_sums=wp.zeros((6, 8), dtype=float, device=device),
         )
+
+    def contact_guided(**overrides):
+        compute_contact_guided_rewards(
+            **{
+                "base_pose": arrays["base_pose"],
+                "base_vel": arrays["base_vel"],
+                "commands": arrays["commands"],
+                "terrain_z": wp.zeros(7, dtype=float, device=device),
+                "weights": wp.zeros(5, dtype=float, device=device),
+                "terms": wp.zeros((7, 5), dtype=float, device=device),
+                "total": out["total"],
+                "base_height_target": 0.4,
+                **overrides,
+            }
+        )
+
     with pytest.raises(ValueError, match="^terrain_z: expected shape"):
-        compute_contact_guided_rewards(
-            base_pose=arrays["base_pose"],
-            base_vel=arrays["base_vel"],
-            commands=arrays["commands"],
-            terrain_z=wp.zeros(3, dtype=float, device=device),
-            weights=wp.zeros(5, dtype=float, device=device),
-            terms=wp.zeros((7, 5), dtype=float, device=device),
-            total=out["total"],
-            base_height_target=0.4,
-        )
+        contact_guided(terrain_z=wp.zeros(3, dtype=float, device=device))
     with pytest.raises(ValueError, match="^command_frame:"):
-        compute_contact_guided_rewards(
-            base_pose=arrays["base_pose"],
-            base_vel=arrays["base_vel"],
-            commands=arrays["commands"],
-            terrain_z=wp.zeros(7, dtype=float, device=device),
-            weights=wp.zeros(5, dtype=float, device=device),
-            terms=wp.zeros((7, 5), dtype=float, device=device),
-            total=out["total"],
-            base_height_target=0.4,
-            command_frame="heading",
-        )
+        contact_guided(command_frame="heading")
 
 
 @pytest.mark.parametrize("world_count", WORLD_COUNTS)
