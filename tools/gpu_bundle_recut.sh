@@ -6,7 +6,8 @@
 #   carry [".gpu_bundle/chunk0"]  command  bash .gpu_bundle/chunk0/stash.sh
 #   ...                                    (the last chunk assembles part 1 and empties part 2)
 #   carry [".gpu_bundle/part3"]   command  bash .gpu_bundle/part3/stash.sh && source /tmp/gpu_env.sh && ...
-# Device calls carry tracked files too: when results grow past a chunk's room, re-run this.
+# Device calls carry tracked files too: when results grow past a chunk's room, re-run this; when they leave
+# no room at all, move them out first (tools/gpu_slim_tree.sh out KEEP...; `back` afterwards).
 # To carry this project's compiled kernels too (and the Newton kernels its scenes build), compiled on CPU:
 #   python tools/aot_kernel_cache.py --base .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz \
 #     --out .gpu_bundle/part3/warp-kernel-cache-sm90.tar.xz
