@@ -396,6 +396,9 @@ class EnvCfg:
     action_clip: float = 10.0
     hold_wheels: bool = False
     """Teacher task: wheels become stiff position holds and the policy commands only the 6 leg joints."""
+    teacher_command_frame: Literal["base", "world"] | None = None
+    """Student task: the command frame of the ``teacher`` observation group, i.e. the one the frozen teacher
+    trained with (``train`` reads it from the teacher's run); None: the task's own ``commands.frame``."""
     spawn_xy_noise: float = 0.05
     spawn_yaw_noise: float = 0.1
     joint_pos_noise: float = 0.05
@@ -417,6 +420,11 @@ class EnvCfg:
             not self.hold_wheels or self.robot.kind == "wheeled_biped",
             "env.hold_wheels",
             "needs the wheeled biped",
+        )
+        check(
+            self.teacher_command_frame in (None, "base", "world"),
+            "env.teacher_command_frame",
+            f"must be None, 'base' or 'world', got {self.teacher_command_frame!r}",
         )
         check(
             self.rewards.preset == "contact_guided" or self.robot.kind == "biped",

@@ -202,6 +202,18 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
     )
 
 
+def _with_teacher_command_frame(cfg: TrainCfg, env_cfg: EnvCfg) -> EnvCfg:
+    """A BC student's env config with the command frame its teacher trained with (read from the teacher's run
+    folder, ``<run>/model_<it>.pt`` beside ``config.json``), unless the config already sets one."""
+    if cfg.algo not in ("ppo-bc", "gated-ppo-bc") or cfg.teacher_checkpoint is None:
+        return env_cfg
+    run = Path(cfg.teacher_checkpoint).parent
+    if env_cfg.teacher_command_frame is not None or not (run / "config.json").is_file():
+        return env_cfg
+    _, teacher_env = load_run_config(run)
+    return dataclasses.replace(env_cfg, teacher_command_frame=teacher_env.commands.frame)
+
+
 def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
     """Trains (or resumes) a run; returns the run folder. ``env_cfg`` replaces the task preset's env config
     (e.g. a height-scan length the preset lacks); it is saved in config.json, so export and eval rebuild it."""
@@ -222,6 +234,7 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
     if lead:
         run_dir.mkdir(parents=True, exist_ok=True)
     env_cfg = env_cfg_for(cfg) if env_cfg is None else env_cfg
+    env_cfg = _with_teacher_command_frame(cfg, env_cfg)
     if dist is not None:
         # each process simulates its own num_envs worlds with its own seed; rank 0's initial weights are
         # broadcast by rsl-rl, so the torch seed only changes the sampled actions

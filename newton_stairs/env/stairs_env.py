@@ -24,7 +24,8 @@ Observation groups (dimensions follow from the config):
 - ``contact``: privileged: wheel/foot contact forces in robot weights and the friction coefficient.
   The runner's critic reads ``policy`` + ``critic`` + ``contact``.
 - ``teacher`` (wheeled student task only): exactly the teacher task's ``policy`` layout, built from the
-  same function, with the student's leg actions as the teacher's last actions.
+  same function, with the student's leg actions as the teacher's last actions and the command in the frame
+  the teacher trained with (``cfg.teacher_command_frame``).
 - ``bc_weight`` (wheeled biped): ``[w, gate_up, gate_down]`` per world from the wheel contact forces.
 """
 
@@ -237,7 +238,15 @@ class StairsEnv(VecEnv):
         }
         self.has_teacher = robot.kind == "wheeled_biped" and not cfg.hold_wheels
         if self.has_teacher:
-            teacher_cfg = dataclasses.replace(cfg, hold_wheels=True, task="wheeled-stairs-teacher")
+            # the teacher reads the command in the frame it trained with (a base-frame teacher under a
+            # world-frame student sees the same numbers only while the robot faces the stairs)
+            frame = cfg.teacher_command_frame or cfg.commands.frame
+            teacher_cfg = dataclasses.replace(
+                cfg,
+                hold_wheels=True,
+                task="wheeled-stairs-teacher",
+                commands=dataclasses.replace(cfg.commands, frame=frame),
+            )
             self.layouts["teacher"] = ObsLayout(
                 policy_terms(teacher_cfg, self.leg_count, self.joint_count, self.leg_count, len(policy_pattern))
             )

@@ -117,6 +117,33 @@ def test_students_train_with_the_frozen_teacher(algo, teacher_run, tmp_path):
     saved = torch.load(run / "model_1.pt", weights_only=False)
     assert saved["iter"] == 1 and saved["teacher_checkpoint"] == str(teacher.resolve())
     assert saved["actor_state_dict"]["mlp.4.weight"].shape[0] == 8  # the student drives all 8 DoF
+    # the teacher's observation group reads the command in the teacher's frame, recorded in the run
+    assert json.loads((run / "config.json").read_text())["env"]["teacher_command_frame"] == "world"
+
+
+def test_a_student_feeds_its_teacher_the_command_frame_it_trained_with(teacher_run, tmp_path):
+    """A teacher run saved before command frames (base frame): its student's teacher group gets "base";
+    a frame the env config already sets is kept; a teacher file outside a run folder leaves it unset."""
+    import dataclasses
+    import shutil
+
+    from newton_stairs.runner import TrainCfg, _with_teacher_command_frame, env_cfg_for
+
+    old = tmp_path / "old_teacher"
+    shutil.copytree(teacher_run, old)
+    raw = json.loads((old / "config.json").read_text())
+    del raw["env"]["commands"]["frame"]
+    (old / "config.json").write_text(json.dumps(raw))
+    cfg = TrainCfg(algo="ppo-bc", teacher_checkpoint=old / "model_1.pt")
+    env_cfg = env_cfg_for(cfg)
+    assert env_cfg.teacher_command_frame is None and env_cfg.commands.frame == "world"
+    assert _with_teacher_command_frame(cfg, env_cfg).teacher_command_frame == "base"
+    explicit = dataclasses.replace(env_cfg, teacher_command_frame="world")
+    assert _with_teacher_command_frame(cfg, explicit) == explicit
+    loose = tmp_path / "model_1.pt"
+    shutil.copy(old / "model_1.pt", loose)
+    assert _with_teacher_command_frame(dataclasses.replace(cfg, teacher_checkpoint=loose), env_cfg) == env_cfg
+    assert _with_teacher_command_frame(TrainCfg(algo="ppo"), env_cfg) == env_cfg
 
 
 def test_biped_ppo_with_symmetry_trains(tmp_path):

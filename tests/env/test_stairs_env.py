@@ -71,6 +71,17 @@ def test_observation_and_action_sizes_follow_config(envs):
     assert student.max_episode_length == 1000
 
 
+def test_the_teacher_group_reads_the_command_in_the_teachers_frame(envs):
+    """World-frame student, base-frame teacher: the student's policy group has commands_b, its teacher group
+    the base-frame commands term; by default the teacher group follows the student's frame."""
+    student = envs["wheeled-stairs"]
+    assert student.layouts["teacher"].size("commands_b") == 3 and student.layouts["teacher"].size("commands") == 0
+    mixed = make(num_envs=1, teacher_command_frame="base")
+    assert mixed.layouts["policy"].size("commands_b") == 3
+    assert mixed.layouts["teacher"].size("commands") == 3 and mixed.layouts["teacher"].size("commands_b") == 0
+    assert mixed.obs["teacher"].shape[1] == student.obs["teacher"].shape[1]  # same size, other frame
+
+
 def test_teacher_task_wheels_do_not_rotate(envs):
     env = envs["wheeled-stairs-teacher"]
     wheels = [env.robot.coord_offset + env.robot.dof_joints.index(w) for w in ("left_wheel", "right_wheel")]
