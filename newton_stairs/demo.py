@@ -22,7 +22,7 @@ from newton_stairs.config import REPO_ROOT, RobotCfg, SimCfg, check
 POLICIES = REPO_ROOT / "policies"
 """Shipped policies: one folder each with policy.pt (TorchScript), config.json (its run's) and card.md."""
 DEFAULT_POLICY = "wheeled-teacher"
-"""The demo's policy: the leg-only teacher, the one shipped wheeled policy that climbs (policies/README.md)."""
+"""The demo's policy: the leg-only teacher (policies/README.md lists the others, ``--policy`` runs them)."""
 
 UPRIGHT_TILT = 0.6
 """A base pitch above this [rad] (~34 deg) counts as fallen."""

@@ -204,11 +204,13 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
 
 def _with_teacher_command_frame(cfg: TrainCfg, env_cfg: EnvCfg) -> EnvCfg:
     """A BC student's env config with the command frame its teacher trained with (read from the teacher's run
-    folder, ``<run>/model_<it>.pt`` beside ``config.json``), unless the config already sets one."""
+    folder, ``evaluation.run_folder_of``), unless the config already sets one."""
+    from newton_stairs.evaluation import run_folder_of
+
     if cfg.algo not in ("ppo-bc", "gated-ppo-bc") or cfg.teacher_checkpoint is None:
         return env_cfg
-    run = Path(cfg.teacher_checkpoint).parent
-    if env_cfg.teacher_command_frame is not None or not (run / "config.json").is_file():
+    run = run_folder_of(Path(cfg.teacher_checkpoint))
+    if env_cfg.teacher_command_frame is not None or run is None:
         return env_cfg
     _, teacher_env = load_run_config(run)
     return dataclasses.replace(env_cfg, teacher_command_frame=teacher_env.commands.frame)
