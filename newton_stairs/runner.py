@@ -202,18 +202,24 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
     )
 
 
-def _with_teacher_command_frame(cfg: TrainCfg, env_cfg: EnvCfg) -> EnvCfg:
-    """A BC student's env config with the command frame its teacher trained with (read from the teacher's run
-    folder, ``evaluation.run_folder_of``), unless the config already sets one."""
+def teacher_command_frame_of(teacher: Path) -> str | None:
+    """The command frame a teacher checkpoint's run trained with (its run folder's config.json, found by
+    ``evaluation.run_folder_of``); None for a file outside a run folder."""
     from newton_stairs.evaluation import run_folder_of
 
+    run = run_folder_of(Path(teacher))
+    return None if run is None else load_run_config(run)[1].commands.frame
+
+
+def _with_teacher_command_frame(cfg: TrainCfg, env_cfg: EnvCfg) -> EnvCfg:
+    """A BC student's env config with the command frame its teacher trained with
+    (:func:`teacher_command_frame_of`), unless the config already sets one."""
     if cfg.algo not in ("ppo-bc", "gated-ppo-bc") or cfg.teacher_checkpoint is None:
         return env_cfg
-    run = run_folder_of(Path(cfg.teacher_checkpoint))
-    if env_cfg.teacher_command_frame is not None or run is None:
+    if env_cfg.teacher_command_frame is not None:
         return env_cfg
-    _, teacher_env = load_run_config(run)
-    return dataclasses.replace(env_cfg, teacher_command_frame=teacher_env.commands.frame)
+    frame = teacher_command_frame_of(Path(cfg.teacher_checkpoint))
+    return env_cfg if frame is None else dataclasses.replace(env_cfg, teacher_command_frame=frame)
 
 
 def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:

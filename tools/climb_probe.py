@@ -10,8 +10,13 @@ or feet below the top mean the rule counted a robot that did not climb. Also, fo
 far the base got (the furthest base x before the episode ended), whether it ended early (a fall), to tell
 a robot that stands still from one that stalls at the first riser, and how much its heading turned in all
 (a robot that drives in circles turns many radians). ``--sample-actions --sample-only 6 7`` samples only the
-wheel actions (the others act with the mean), to tell which action noise a policy relies on. Prints one line
-per latch, the counts and the furthest-x quantiles; ``--json`` writes them. Exit 2 on bad input.
+wheel actions (the others act with the mean), to tell which action noise a policy relies on. Also, over the
+control steps of every world's episode, the mean actions and (wheeled biped) contact gates ``[w, gate_up,
+gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first
+riser (0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that
+stands at it; ``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints one
+line per latch, the counts, the furthest-x quantiles and the zones; ``--json`` writes them. Exit 2 on bad
+input.
 """
 
 from __future__ import annotations
@@ -20,8 +25,9 @@ import dataclasses
 import fnmatch
 import json
 from pathlib import Path
+from typing import Literal
 
-from newton_stairs.config import RISER_HEIGHT_RANGE, check, check_length, tool_main
+from newton_stairs.config import RISER_HEIGHT_RANGE, ConfigError, check, check_length, tool_main
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,6 +49,79 @@ class Args:
     sample_only: tuple[int, ...] = ()
     """With --sample-actions: sample only these action indices (wheeled student: 0-5 legs, 6-7 wheels) and
     act with the mean on the others, to tell which action noise a policy relies on; default all."""
+    teacher: Path | None = None
+    """A teacher checkpoint (rsl-rl model_<it>.pt) for a wheeled student: also report, per zone, its leg actions
+    on the student's states and the BC loss L_bc = |mu_s[0:6] - mu_t[0:6]|^2 against them."""
+    teacher_command_frame: Literal["base", "world"] | None = None
+    """With --teacher: the frame of the command the teacher reads ("base" or "world"); default the teacher
+    run's (its config.json), else the student's."""
+
+
+ZONES = {"flat": (-float("inf"), -0.8), "at_first_riser": (-0.25, 0.05)}
+"""Zones of base x relative to the first riser's x [m], [low, high)."""
+
+
+class ZoneStats:
+    """Sums over (world, control step) samples whose base x lies in each zone: actions (mean, std), gates and,
+    with a teacher, its leg actions and L_bc."""
+
+    def __init__(self, first_riser_x: float):
+        self.first_riser_x = first_riser_x
+        self.sums: dict[str, dict] = {name: {} for name in ZONES}
+
+    def add(self, going, base_x, actions, gates=None, teacher=None) -> None:
+        import numpy as np
+
+        rel = base_x - self.first_riser_x
+        for name, (low, high) in ZONES.items():
+            m = going & (rel >= low) & (rel < high)
+            if not m.any():
+                continue
+            parts = {"actions": actions[m], "actions_sq": actions[m] ** 2}
+            if gates is not None:
+                parts["gates"] = gates[m]
+            if teacher is not None:
+                legs = teacher.shape[1]
+                parts["teacher_legs"] = teacher[m]
+                parts["l_bc"] = ((actions[m, :legs] - teacher[m]) ** 2).sum(axis=1, keepdims=True)
+            zone = self.sums[name]
+            zone["samples"] = zone.get("samples", 0) + int(m.sum())
+            for key, value in parts.items():
+                zone[key] = zone.get(key, 0.0) + np.asarray(value, dtype=np.float64).sum(axis=0)
+
+    def report(self) -> dict:
+        import numpy as np
+
+        out = {}
+        for name, (low, high) in ZONES.items():
+            zone, n = self.sums[name], self.sums[name].get("samples", 0)
+            row = {"base_x_from_first_riser": [low, high], "samples": n}
+            if n:
+                mean = zone["actions"] / n
+                row["actions_mean"] = mean.tolist()
+                row["actions_std"] = np.sqrt(np.maximum(zone["actions_sq"] / n - mean**2, 0.0)).tolist()
+                if "gates" in zone:
+                    row["gates_mean"] = (zone["gates"] / n).tolist()
+                if "teacher_legs" in zone:
+                    row["teacher_legs_mean"] = (zone["teacher_legs"] / n).tolist()
+                    row["l_bc_mean"] = float(zone["l_bc"][0] / n)
+            out[name] = row
+        return out
+
+
+def _teacher(path: Path, checkpoint: Path, obs, num_legs: int):
+    """obs -> the teacher's leg actions (its mean), its actor rebuilt from its run's config, else the student's."""
+    from newton_stairs.algorithms.ppo_bc import TeacherCheckpointError, load_teacher
+    from newton_stairs.evaluation import run_folder_of
+    from newton_stairs.runner import load_run_config, to_rsl_rl_cfg
+
+    run = run_folder_of(path) or run_folder_of(checkpoint)
+    check(run is not None, "teacher", f"needs a run folder (config.json) beside {path} or the checkpoint")
+    train_cfg, env_cfg = load_run_config(run)
+    try:
+        return load_teacher(path, obs, to_rsl_rl_cfg(train_cfg, env_cfg)["actor"], num_legs, "cpu")
+    except TeacherCheckpointError as err:
+        raise ConfigError("teacher", str(err)) from None
 
 
 def _partly_sampled(mean_policy, checkpoint: Path, indices: tuple[int, ...], num_actions: int):
@@ -75,7 +154,13 @@ def probe(args: Args) -> dict:
 
     spec = checkpoint_spec(args.checkpoint)
     cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
-    env = StairsEnv(dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds), "cpu")
+    env_cfg = dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds)
+    if args.teacher is not None:
+        from newton_stairs.runner import teacher_command_frame_of
+
+        frame = args.teacher_command_frame or teacher_command_frame_of(args.teacher) or env_cfg.teacher_command_frame
+        env_cfg = dataclasses.replace(env_cfg, teacher_command_frame=frame)
+    env = StairsEnv(env_cfg, "cpu")
     # the keyword only when asked: the probe also runs against an env of a commit whose load_policy lacks it
     options = {"sample": True} if args.sample_actions and not args.sample_only else {}
     policy = load_policy(spec.checkpoint, env, **options)
@@ -94,10 +179,21 @@ def probe(args: Args) -> dict:
     turned, heading = np.zeros(args.worlds), None
     rows = []
     steps = env.max_episode_length if args.max_steps is None else min(args.max_steps, env.max_episode_length)
+    zones = ZoneStats(level.first_riser_x)
+    q = env.scene.state_0.body_q.numpy().reshape(args.worlds, env.bodies, 7)
     with torch.inference_mode():
         obs = env.get_observations()
+        teacher = None if args.teacher is None else _teacher(args.teacher, args.checkpoint, obs, env.leg_count)
         for step in range(steps):
-            obs, _, dones, extras = env.step(policy(obs))
+            actions = policy(obs)
+            zones.add(
+                ~ended,
+                q[:, 0, 0],
+                actions.cpu().numpy(),
+                obs["bc_weight"].cpu().numpy() if "bc_weight" in obs.keys() else None,
+                None if teacher is None else teacher(obs).cpu().numpy(),
+            )
+            obs, _, dones, extras = env.step(actions)
             done = dones.cpu().numpy().astype(bool)
             climbed = env.climbed.numpy() != 0
             # (worlds, bodies, 7) after the step (a world reset in it: its new state)
@@ -146,6 +242,9 @@ def probe(args: Args) -> dict:
         "furthest_base_x": [float(x) for x in furthest],
         "heading_turned": [float(t) for t in turned],
         "ended_early": [bool(e) for e in ended_early],
+        "teacher": None if args.teacher is None else str(args.teacher),
+        "teacher_command_frame": env.cfg.teacher_command_frame if args.teacher is not None else None,
+        "zones": zones.report(),
     }
 
 
@@ -157,6 +256,8 @@ def main(args: Args) -> None:
     check(args.max_steps is None or args.max_steps >= 1, "max_steps", f"must be >= 1, got {args.max_steps}")
     check(not args.sample_only or args.sample_actions, "sample_only", "needs --sample-actions")
     check(all(i >= 0 for i in args.sample_only), "sample_only", f"action indices must be >= 0, got {args.sample_only}")
+    check(args.teacher is None or args.teacher.is_file(), "teacher", f"no such file: {args.teacher}")
+    check(args.teacher_command_frame is None or args.teacher is not None, "teacher_command_frame", "needs --teacher")
     if args.sample_actions:
         from newton_stairs.evaluation import is_torchscript
 
@@ -185,6 +286,20 @@ def main(args: Args) -> None:
     )
     turned = np.quantile(report["heading_turned"], [0, 0.25, 0.5, 0.75, 1])
     print(f"heading turned over the episode [rad] (min, quartiles, max): {', '.join(f'{t:.1f}' for t in turned)}")
+
+    def vec(values):
+        return "[" + ", ".join(f"{v:+.3f}" for v in values) + "]"
+
+    for name, zone in report["zones"].items():
+        low, high = zone["base_x_from_first_riser"]
+        line = f"{name} (base x {low:+g} to {high:+g} m from the first riser): {zone['samples']} samples"
+        if zone["samples"]:
+            line += f"; actions mean {vec(zone['actions_mean'])} std {vec(zone['actions_std'])}"
+            if "gates_mean" in zone:
+                line += f"; gates w, up, down {vec(zone['gates_mean'])}"
+            if "teacher_legs_mean" in zone:
+                line += f"; teacher legs {vec(zone['teacher_legs_mean'])}, L_bc {zone['l_bc_mean']:.3f}"
+        print(line)
     if args.json is not None:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(report, indent=1))

@@ -24,9 +24,66 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
     assert report["ended_early"] == [False, False] and report["first_riser_x"] == pytest.approx(1.5)
     # heading change summed over the two step-to-step differences: small, never negative
     assert len(report["heading_turned"]) == 2 and all(0 <= t < 0.3 for t in report["heading_turned"])
+    # every (world, step) sample before the first riser, none at it; the wheeled env's gates, no teacher
+    flat, riser = report["zones"]["flat"], report["zones"]["at_first_riser"]
+    assert flat["samples"] == 2 * 3 and riser["samples"] == 0 and "actions_mean" not in riser
+    assert len(flat["actions_mean"]) == 8 and len(flat["gates_mean"]) == 3 and "teacher_legs_mean" not in flat
+    assert report["teacher"] is None
     printed = capsys.readouterr().out
     assert "climbed latched in 0 of 2 worlds" in printed and "0 of 2 episodes ended early" in printed
     assert "heading turned over the episode [rad]" in printed
+    assert "flat (base x -inf to -0.8 m from the first riser): 6 samples; actions mean [" in printed
+
+
+def _constant_actor(checkpoint, bias):
+    """Makes a run checkpoint's actor output ``bias`` for every observation (last layer's weights zero)."""
+    import torch
+
+    saved = torch.load(checkpoint, weights_only=False)
+    actor = saved["actor_state_dict"]
+    last = max(int(key.split(".")[1]) for key in actor if key.startswith("mlp.") and key.endswith(".weight"))
+    actor[f"mlp.{last}.weight"].zero_()
+    actor[f"mlp.{last}.bias"].copy_(torch.tensor(bias))
+    torch.save(saved, checkpoint)
+
+
+@pytest.mark.slow
+def test_zones_report_the_teachers_leg_actions_and_bc_loss(load_tool, tmp_path, capsys):
+    """A constant student and a constant teacher: the flat zone's action means are their outputs and L_bc the
+    squared distance of the leg actions; in three steps from the spawn nobody is at the first riser."""
+    import numpy as np
+
+    from newton_stairs.config import AlgoCfg
+    from newton_stairs.runner import TrainCfg, latest_checkpoint, train
+
+    algo = AlgoCfg(hidden_dims=(16,), num_steps_per_env=4, num_mini_batches=1, num_learning_epochs=1)
+    runs = {}
+    for name in ("ppo", "teacher"):
+        cfg = TrainCfg(algo=name, num_envs=2, max_iterations=1, device="cpu", run_dir=tmp_path / name, algo_cfg=algo)
+        train(cfg, progress=lambda _: None)
+        runs[name] = latest_checkpoint(tmp_path / name)
+    student = [0.1, -0.2, 0.3, 0.0, 0.05, -0.1, 0.4, 0.2]
+    teacher = [0.0, 0.1, 0.1, -0.1, 0.05, 0.2]
+    _constant_actor(runs["ppo"], student)
+    _constant_actor(runs["teacher"], teacher)
+
+    tool = load_tool("climb_probe")
+    out = tmp_path / "probe.json"
+    tool.main(
+        tool.Args(checkpoint=runs["ppo"], teacher=runs["teacher"], riser_height=0.05, worlds=2, max_steps=3, json=out)
+    )
+    report = json.loads(out.read_text())
+    assert report["teacher"] == str(runs["teacher"]) and report["teacher_command_frame"] == "world"  # its run's
+    flat, riser = report["zones"]["flat"], report["zones"]["at_first_riser"]
+    assert flat["samples"] == 2 * 3 and riser["samples"] == 0
+    np.testing.assert_allclose(flat["actions_mean"], student, atol=1e-6)
+    np.testing.assert_allclose(flat["actions_std"], 0.0, atol=1e-3)
+    np.testing.assert_allclose(flat["teacher_legs_mean"], teacher, atol=1e-6)
+    expected = sum((s - t) ** 2 for s, t in zip(student[:6], teacher, strict=True))
+    assert flat["l_bc_mean"] == pytest.approx(expected, rel=1e-5)
+    w, up, down = flat["gates_mean"]
+    assert 0 <= up <= 1 and 0 <= down <= 1 and 0.2 <= w <= 2
+    assert f"L_bc {expected:.3f}" in capsys.readouterr().out
 
 
 def test_partly_sampled_adds_noise_only_on_the_chosen_actions(load_tool, tmp_path):
@@ -52,6 +109,8 @@ def test_partly_sampled_adds_noise_only_on_the_chosen_actions(load_tool, tmp_pat
         (["--checkpoint", str(SHIPPED), "--worlds", "0"], "--worlds"),
         (["--checkpoint", str(SHIPPED), "--sample-actions"], "--sample-actions"),
         (["--checkpoint", str(SHIPPED), "--sample-only", "6"], "--sample-only"),
+        (["--checkpoint", str(SHIPPED), "--teacher", "missing.pt"], "--teacher"),
+        (["--checkpoint", str(SHIPPED), "--teacher-command-frame", "base"], "--teacher-command-frame"),
     ],
 )
 def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path, run_tool):
