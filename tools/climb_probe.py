@@ -11,7 +11,7 @@ far the base got (the furthest base x before the episode ended), whether it ende
 a robot that stands still from one that stalls at the first riser, and how much its heading turned in all
 (a robot that drives in circles turns many radians). ``--sample-actions --sample-only 6 7`` samples only the
 wheel actions (the others act with the mean), to tell which action noise a policy relies on. Also, over the
-control steps of every world's episode, the mean actions and (wheeled biped) contact gates ``[w, gate_up,
+control steps of every world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up,
 gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first
 riser (0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that
 stands at it; ``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints one
@@ -57,8 +57,8 @@ class Args:
     run's (its config.json), else the student's."""
 
 
-ZONES = {"flat": (-float("inf"), -0.8), "at_first_riser": (-0.25, 0.05)}
-"""Zones of base x relative to the first riser's x [m], [low, high)."""
+ZONES = {"flat": (None, -0.8), "at_first_riser": (-0.25, 0.05)}
+"""Zones of base x relative to the first riser's x [m], [low, high) (None: unbounded)."""
 
 
 class ZoneStats:
@@ -74,7 +74,7 @@ class ZoneStats:
 
         rel = base_x - self.first_riser_x
         for name, (low, high) in ZONES.items():
-            m = going & (rel >= low) & (rel < high)
+            m = going & (rel < high) & (True if low is None else rel >= low)
             if not m.any():
                 continue
             parts = {"actions": actions[m], "actions_sq": actions[m] ** 2}
@@ -292,7 +292,8 @@ def main(args: Args) -> None:
 
     for name, zone in report["zones"].items():
         low, high = zone["base_x_from_first_riser"]
-        line = f"{name} (base x {low:+g} to {high:+g} m from the first riser): {zone['samples']} samples"
+        where = f"more than {-high:g} m before" if low is None else f"{low:+g} to {high:+g} m from"
+        line = f"{name} (base x {where} the first riser): {zone['samples']} samples"
         if zone["samples"]:
             line += f"; actions mean {vec(zone['actions_mean'])} std {vec(zone['actions_std'])}"
             if "gates_mean" in zone:

@@ -32,7 +32,9 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
     printed = capsys.readouterr().out
     assert "climbed latched in 0 of 2 worlds" in printed and "0 of 2 episodes ended early" in printed
     assert "heading turned over the episode [rad]" in printed
-    assert "flat (base x -inf to -0.8 m from the first riser): 6 samples; actions mean [" in printed
+    assert "flat (base x more than 0.8 m before the first riser): 6 samples; actions mean [" in printed
+    assert "at_first_riser (base x -0.25 to +0.05 m from the first riser): 0 samples" in printed
+    assert flat["base_x_from_first_riser"] == [None, -0.8]  # strict JSON: no -Infinity
 
 
 def _constant_actor(checkpoint, bias):
