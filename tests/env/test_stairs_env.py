@@ -115,7 +115,7 @@ def _teleport(env, world, x, z_over_terrain=None, vx=0.0):
 
 
 @pytest.mark.parametrize("frame", ["world", "base"])
-def test_command_frame_reaches_the_reward_and_the_policy(frame):
+def test_command_frame_reaches_the_reward_and_the_policy(frame, npref):
     """A robot yawed +90 deg and driving along world +y: with world-frame commands the policy sees the +x
     command rotated into its heading frame (to its right) and the tracking reward compares world velocity;
     with base-frame commands both are as given."""
@@ -139,15 +139,7 @@ def test_command_frame_reaches_the_reward_and_the_policy(frame):
     np.testing.assert_allclose(seen[:, :2], want, atol=1e-5)
     lin = vel[:, :3].astype(np.float64)
     if frame == "base":  # R^T v with the base's full rotation
-        rotation = np.stack(
-            [
-                np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-                np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-                np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-            ],
-            axis=-2,
-        )
-        lin = np.einsum("nji,nj->ni", rotation, lin)
+        lin = npref.rotate_inv(pose[:, 3:], lin)
     track = np.exp(-((cmd[:, :2] - lin[:, :2]) ** 2).sum(1) / env.cfg.rewards.sigma)
     column = env.reward_terms.index("track_lin_vel_xy_exp")
     np.testing.assert_allclose(env.reward_values.numpy()[:, column], track, rtol=1e-4, atol=1e-6)
