@@ -36,6 +36,7 @@ import functools
 import io
 import json
 import math
+import re
 import statistics
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -325,6 +326,72 @@ class PolicySpec:
     """rsl-rl ``model_<it>.pt`` of a run folder or an exported TorchScript ``policy.pt``."""
     method: str = ""
     """Label that groups seeds of one method (the run's algo); default: the name."""
+    train_cfg: object | None = None
+    """The run's TrainCfg (checkpoints of a run folder): :func:`method_labels` tells runs of one algo apart by it."""
+    iteration: int | None = None
+    """The checkpoint's training iteration (``model_<it>.pt``), if its name says it."""
+
+
+# settings in which seeds of one method differ, or which change only speed or bookkeeping: runs that differ in
+# nothing else are seeds of one method (the per-method statistics' groups)
+SEED_FIELDS = frozenset(
+    {
+        "seed",
+        "run_dir",
+        "device",
+        "save_interval",
+        "max_iterations",
+        "teacher_checkpoint",
+        "algo_cfg.matmul_precision",
+        "algo_cfg.use_mixed_precision",
+        "algo_cfg.torch_compile_mode",
+        "env.seed",
+    }
+)
+
+
+def _flat(value, prefix: str = "") -> dict[str, str]:
+    """A (nested) config as ``{dotted.key: repr}``."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        value = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}
+    if isinstance(value, dict):
+        return {k: v for key, item in value.items() for k, v in _flat(item, f"{prefix}{key}.").items()}
+    return {prefix[:-1]: str(value)}
+
+
+def method_labels(specs: Sequence[PolicySpec], shown: int = 2) -> list[str]:
+    """Each policy's method label: its ``method`` (else its name), and for policies of one method whose runs
+    differ in more than :data:`SEED_FIELDS` (a training or env setting, the checkpoint's iteration) the
+    differing settings appended, e.g. ``gated-ppo-bc (algo_cfg.entropy_coef=0.001)``, so that only seeds are
+    summarised together; at most ``shown`` settings are named (then ``+N more``), and labels that would still
+    coincide for different runs get ``#k``."""
+    keys = []
+    for spec in specs:
+        if spec.train_cfg is None:
+            keys.append(None)
+            continue
+        # an export's iteration is unknown (not a difference); a run's settings are complete (load_run_config)
+        flat = ({} if spec.iteration is None else {"iteration": str(spec.iteration)}) | _flat(spec.train_cfg)
+        keys.append({k: v for k, v in (flat | _flat(spec.task_cfg, "env.")).items() if k not in SEED_FIELDS})
+    labels = [spec.method or spec.name for spec in specs]
+    out = list(labels)
+    for label in dict.fromkeys(labels):
+        group = [i for i, lab in enumerate(labels) if lab == label and keys[i] is not None]
+        names = list(dict.fromkeys(k for i in group for k in keys[i]))
+        differ = [k for k in names if len({keys[i][k] for i in group if k in keys[i]}) > 1]
+        if not differ:
+            continue
+        variants: dict[tuple, str] = {}
+        for i in group:
+            values = tuple(keys[i].get(k, "-") for k in differ)
+            if values not in variants:
+                named = [f"{k}={v}" for k, v in zip(differ[:shown], values, strict=False)]
+                more = [f"+{len(differ) - shown} more"] if len(differ) > shown else []
+                text = f"{label} ({', '.join(named + more)})"
+                taken = sum(1 for t in variants.values() if t == text or t.startswith(f"{text} #"))
+                variants[values] = text if not taken else f"{text} #{taken + 1}"
+            out[i] = variants[values]
+    return out
 
 
 def as_policy(module) -> Callable:
@@ -386,7 +453,15 @@ def checkpoint_spec(path: Path, name: str | None = None, task: str | None = None
     # the run's own env config (e.g. its height-scan length), so the policy sees the observations it trained on
     # seeds of one method share algo and scan: biped runs of different P_x are different methods
     method = algo if env_cfg.task != "biped-stairs" else f"{algo} P_x={env_cfg.obs.height_scan_px:g}"
-    return PolicySpec(name or default, env_cfg, checkpoint=path, method=method)
+    it = re.fullmatch(r"model_(\d+)\.pt", path.name)
+    return PolicySpec(
+        name or default,
+        env_cfg,
+        checkpoint=path,
+        method=method,
+        train_cfg=train_cfg,
+        iteration=None if it is None else int(it.group(1)),
+    )
 
 
 def load_policy(path: Path, env, sample: bool = False) -> Callable:
@@ -640,7 +715,7 @@ def evaluate_policies(
     levels, quotas = world_quotas(cfg.num_envs, len(cfg.riser_heights), cfg.episodes)
     envs: dict[EnvCfg, StairsEnv] = {}
     results = []
-    for spec in specs:
+    for spec, method in zip(specs, method_labels(specs), strict=True):
         env_cfg = eval_env_cfg(spec.task_cfg, cfg)
         if env_cfg not in envs:
             envs[env_cfg] = StairsEnv(env_cfg, device)
@@ -676,7 +751,7 @@ def evaluate_policies(
         results.append(
             EvalResult(
                 name=spec.name,
-                method=spec.method or spec.name,
+                method=method,
                 task=env_cfg.task,
                 heights=heights,
                 checkpoint=None if spec.checkpoint is None else str(spec.checkpoint),

@@ -103,6 +103,52 @@ def test_wilson_interval_edges_and_bad_input():
 
 
 # --------------------------------------------------------------------------------------------------
+# which policies are seeds of one method
+# --------------------------------------------------------------------------------------------------
+
+
+def _spec(name, iteration=100, **train):
+    from newton_stairs.config import AlgoCfg
+    from newton_stairs.evaluation import PolicySpec
+    from newton_stairs.runner import TrainCfg
+
+    algo = {k: train.pop(k) for k in list(train) if k in {f.name for f in dataclasses.fields(AlgoCfg)}}
+    cfg = TrainCfg(device="cpu", algo_cfg=AlgoCfg(**algo), **train)
+    return PolicySpec(name, wheeled_stairs(), method=cfg.algo, train_cfg=cfg, iteration=iteration)
+
+
+def test_method_labels_group_only_runs_that_differ_in_their_seed():
+    from newton_stairs.evaluation import PolicySpec, method_labels
+
+    seeds = [_spec(f"ppo/seed{k}", seed=k, run_dir=f"runs/ppo/seed{k}", save_interval=25 * (k + 1)) for k in range(3)]
+    seeds.append(_spec("ppo/exported", iteration=None))  # an export's iteration is unknown: no difference
+    seeds.append(_spec("ppo/fast", matmul_precision="high", max_iterations=3000))  # speed and budget
+    assert method_labels(seeds) == ["ppo"] * 5
+    # a training setting, the checkpoint's iteration, the env: each its own method, the differing keys named
+    runs = [_spec("a"), _spec("b", seed=1), _spec("c", entropy_coef=0.001), _spec("d", iteration=600)]
+    assert method_labels(runs) == [
+        "ppo (iteration=100, algo_cfg.entropy_coef=0.005)",
+        "ppo (iteration=100, algo_cfg.entropy_coef=0.005)",
+        "ppo (iteration=100, algo_cfg.entropy_coef=0.001)",
+        "ppo (iteration=600, algo_cfg.entropy_coef=0.005)",
+    ]
+    walls = dataclasses.replace(wheeled_stairs(), terrain=TerrainCfg(wall_height=0.0))
+    env = [_spec("a"), dataclasses.replace(_spec("b"), task_cfg=walls)]
+    assert method_labels(env) == ["ppo (env.terrain.wall_height=0.5)", "ppo (env.terrain.wall_height=0.0)"]
+    # more settings than shown: "+N more", and labels that would coincide get "#k"
+    three = [_spec("a"), _spec("b", entropy_coef=0.001, gamma=0.98, lam=0.9), _spec("c", entropy_coef=0.001, lam=0.9)]
+    assert method_labels(three, shown=1) == [
+        "ppo (algo_cfg.entropy_coef=0.005, +2 more)",
+        "ppo (algo_cfg.entropy_coef=0.001, +2 more)",
+        "ppo (algo_cfg.entropy_coef=0.001, +2 more) #2",
+    ]
+    # other methods and policies without a run keep their labels
+    bc = dataclasses.replace(_spec("t", entropy_coef=0.001), method="teacher")
+    plain = PolicySpec("zero.pt", wheeled_stairs())
+    assert method_labels([_spec("a"), bc, plain]) == ["ppo", "teacher", "zero.pt"]
+
+
+# --------------------------------------------------------------------------------------------------
 # the success rule on scripted trajectories
 # --------------------------------------------------------------------------------------------------
 
