@@ -351,7 +351,7 @@ SEED_FIELDS = frozenset(
 
 
 def _flat(value, prefix: str = "") -> dict[str, str]:
-    """A (nested) config as ``{dotted.key: repr}``."""
+    """A (nested) config as ``{dotted.key: str(value)}``."""
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         value = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}
     if isinstance(value, dict):
