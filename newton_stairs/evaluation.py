@@ -30,13 +30,13 @@ here (this is not the training loop).
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import dataclasses
 import functools
 import io
 import json
 import math
-import re
 import statistics
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -382,14 +382,15 @@ def method_labels(specs: Sequence[PolicySpec], shown: int = 2) -> list[str]:
         if not differ:
             continue
         variants: dict[tuple, str] = {}
+        uses: collections.Counter[str] = collections.Counter()  # runs so far per shortened label
         for i in group:
             values = tuple(keys[i].get(k, "-") for k in differ)
             if values not in variants:
                 named = [f"{k}={v}" for k, v in zip(differ[:shown], values, strict=False)]
                 more = [f"+{len(differ) - shown} more"] if len(differ) > shown else []
                 text = f"{label} ({', '.join(named + more)})"
-                taken = sum(1 for t in variants.values() if t == text or t.startswith(f"{text} #"))
-                variants[values] = text if not taken else f"{text} #{taken + 1}"
+                uses[text] += 1
+                variants[values] = text if uses[text] == 1 else f"{text} #{uses[text]}"
             out[i] = variants[values]
     return out
 
@@ -430,7 +431,7 @@ def checkpoint_spec(path: Path, name: str | None = None, task: str | None = None
     contradicts the run's.
     """
     from newton_stairs.config import TASKS
-    from newton_stairs.runner import load_run_config
+    from newton_stairs.runner import checkpoint_iteration, load_run_config
 
     path = Path(path)
     check(path.is_file(), "checkpoint", f"no such file: {path}")
@@ -453,14 +454,13 @@ def checkpoint_spec(path: Path, name: str | None = None, task: str | None = None
     # the run's own env config (e.g. its height-scan length), so the policy sees the observations it trained on
     # seeds of one method share algo and scan: biped runs of different P_x are different methods
     method = algo if env_cfg.task != "biped-stairs" else f"{algo} P_x={env_cfg.obs.height_scan_px:g}"
-    it = re.fullmatch(r"model_(\d+)\.pt", path.name)
     return PolicySpec(
         name or default,
         env_cfg,
         checkpoint=path,
         method=method,
         train_cfg=train_cfg,
-        iteration=None if it is None else int(it.group(1)),
+        iteration=checkpoint_iteration(path),
     )
 
 

@@ -154,13 +154,15 @@ def to_rsl_rl_cfg(cfg: TrainCfg, env_cfg: EnvCfg) -> dict:
     }
 
 
+def checkpoint_iteration(path: Path) -> int | None:
+    """The iteration an rsl-rl checkpoint's name ``model_<iteration>.pt`` says, else None."""
+    m = re.fullmatch(r"model_(\d+)\.pt", Path(path).name)
+    return None if m is None else int(m.group(1))
+
+
 def latest_checkpoint(run_dir: Path) -> Path | None:
     """The ``model_<iteration>.pt`` with the highest iteration in ``run_dir``, if any."""
-    found = [
-        (int(m.group(1)), p)
-        for p in Path(run_dir).glob("model_*.pt")
-        if (m := re.fullmatch(r"model_(\d+)\.pt", p.name))
-    ]
+    found = [(it, p) for p in Path(run_dir).glob("model_*.pt") if (it := checkpoint_iteration(p)) is not None]
     return max(found)[1] if found else None
 
 
