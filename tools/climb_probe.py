@@ -10,7 +10,8 @@ or feet below the top mean the rule counted a robot that did not climb. Also, fo
 far the base got (the furthest base x before the episode ended), whether it ended early (a fall), to tell
 a robot that stands still from one that stalls at the first riser, and how much its heading turned in all
 (a robot that drives in circles turns many radians). ``--sample-actions --sample-only 6 7`` samples only the
-wheel actions (the others act with the mean), to tell which action noise a policy relies on. Also, over the
+wheel actions (the others act with the mean), to tell which action noise a policy relies on;
+``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the
 control steps of every world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up,
 gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first
 riser (0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that
@@ -24,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import fnmatch
 import json
+import math
 from pathlib import Path
 from typing import Literal
 
@@ -49,6 +51,10 @@ class Args:
     sample_only: tuple[int, ...] = ()
     """With --sample-actions: sample only these action indices (wheeled student: 0-5 legs, 6-7 wheels) and
     act with the mean on the others, to tell which action noise a policy relies on; default all."""
+    action_offset: tuple[float, ...] = ()
+    """Added to every action the policy takes, one value per action (e.g. ``0 0 0 0 0 0 0.5 0.5``: the wheeled
+    student's two wheel actions up by 0.5), to tell whether a stronger push on some joints gets a policy over
+    the riser; the zones then report the actions taken, offset included. Default: none."""
     teacher: Path | None = None
     """A teacher checkpoint (rsl-rl model_<it>.pt) for a wheeled student: also report, per zone, its leg actions
     on the student's states and the BC loss L_bc = |mu_s[0:6] - mu_t[0:6]|^2 against them."""
@@ -144,6 +150,20 @@ def _partly_sampled(mean_policy, checkpoint: Path, indices: tuple[int, ...], num
     return act
 
 
+def _offset(policy, offset: tuple[float, ...], num_actions: int):
+    """obs -> the policy's action plus the constant ``offset`` (one value per action)."""
+    import torch
+
+    check(len(offset) == num_actions, "action_offset", f"needs {num_actions} values, one per action, got {len(offset)}")
+    shift = torch.tensor(offset, dtype=torch.float32)
+
+    def act(obs):
+        actions = policy(obs)
+        return actions + shift.to(actions.device)
+
+    return act
+
+
 def probe(args: Args) -> dict:
     import numpy as np
     import torch
@@ -166,6 +186,8 @@ def probe(args: Args) -> dict:
     policy = load_policy(spec.checkpoint, env, **options)
     if args.sample_only:
         policy = _partly_sampled(policy, args.checkpoint, args.sample_only, env.num_actions)
+    if args.action_offset:
+        policy = _offset(policy, args.action_offset, env.num_actions)
     torch.manual_seed(0)
     # the wheels / feet, found as the env finds them, but here, so the probe also runs against an env of a
     # commit before the env had them (e.g. bbc84e6, the rule without the feet)
@@ -225,6 +247,11 @@ def probe(args: Args) -> dict:
             time_out = extras["time_outs"].cpu().numpy().astype(bool)
             ended_early |= ~ended & done & ~time_out
             ended |= done
+    actions = "mean"
+    if args.sample_actions:
+        actions = "sampled" + (f" on {list(args.sample_only)}" if args.sample_only else "")
+    if args.action_offset:
+        actions += f" + offset {list(args.action_offset)}"
     return {
         "checkpoint": str(args.checkpoint),
         "riser_height": args.riser_height,
@@ -233,9 +260,7 @@ def probe(args: Args) -> dict:
         "stair_half_width": level.width / 2,
         "worlds": args.worlds,
         "control_steps": steps,
-        "actions": ("sampled" + (f" on {list(args.sample_only)}" if args.sample_only else ""))
-        if args.sample_actions
-        else "mean",
+        "actions": actions,
         "first_riser_x": level.first_riser_x,
         "last_riser_x": level.last_riser_x,
         "latched": rows,
@@ -256,6 +281,8 @@ def main(args: Args) -> None:
     check(args.max_steps is None or args.max_steps >= 1, "max_steps", f"must be >= 1, got {args.max_steps}")
     check(not args.sample_only or args.sample_actions, "sample_only", "needs --sample-actions")
     check(all(i >= 0 for i in args.sample_only), "sample_only", f"action indices must be >= 0, got {args.sample_only}")
+    offset = args.action_offset
+    check(all(math.isfinite(v) for v in offset), "action_offset", f"values must be finite, got {offset}")
     check(args.teacher is None or args.teacher.is_file(), "teacher", f"no such file: {args.teacher}")
     check(args.teacher_command_frame is None or args.teacher is not None, "teacher_command_frame", "needs --teacher")
     if args.sample_actions:

@@ -103,6 +103,16 @@ def test_partly_sampled_adds_noise_only_on_the_chosen_actions(load_tool, tmp_pat
         tool._partly_sampled(lambda obs: obs, checkpoint, (3,), 3)
 
 
+def test_action_offset_adds_its_value_to_each_action(load_tool):
+    import torch
+
+    tool = load_tool("climb_probe")
+    act = tool._offset(lambda obs: torch.full((5, 3), 0.25), (0.0, -1.0, 0.5), 3)
+    assert torch.equal(act(None), torch.tensor([[0.25, -0.75, 0.75]]).expand(5, 3))
+    with pytest.raises(ConfigError, match="needs 3 values"):
+        tool._offset(lambda obs: obs, (0.5, 0.5), 3)
+
+
 @pytest.mark.parametrize(
     ("flags", "field"),
     [
@@ -111,6 +121,7 @@ def test_partly_sampled_adds_noise_only_on_the_chosen_actions(load_tool, tmp_pat
         (["--checkpoint", str(SHIPPED), "--worlds", "0"], "--worlds"),
         (["--checkpoint", str(SHIPPED), "--sample-actions"], "--sample-actions"),
         (["--checkpoint", str(SHIPPED), "--sample-only", "6"], "--sample-only"),
+        (["--checkpoint", str(SHIPPED), "--action-offset", "0", "nan"], "--action-offset"),
         (["--checkpoint", str(SHIPPED), "--teacher", "missing.pt"], "--teacher"),
         (["--checkpoint", str(SHIPPED), "--teacher-command-frame", "base"], "--teacher-command-frame"),
     ],
