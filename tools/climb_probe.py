@@ -3,20 +3,22 @@
     python tools/climb_probe.py --checkpoint runs/gpu/prior-knowledge/px0.75/model_1099.pt \
         --riser-height 0.15 --worlds 64 --num-steps 1 --json probe.json
 
-Runs one episode per world (the evaluation's env: one staircase of ``--riser-height``, no curricula) and, at
-the control step a world's flag latches, records its base (x past the last riser, y, z, the terrain height
-under it) and the position of each wheel or foot. A base far to the side (|y| beyond half the stair width)
-or feet below the top mean the rule counted a robot that did not climb. Also, for every world's episode, how
-far the base got (the furthest base x before the episode ended), whether it ended early (a fall), to tell
-a robot that stands still from one that stalls at the first riser, and how much its heading turned in all
-(a robot that drives in circles turns many radians). ``--sample-actions --sample-only 6 7`` samples only the
-wheel actions (the others act with the mean), to tell which action noise a policy relies on;
+Runs one episode per world (the evaluation's env: one staircase of ``--riser-height``, no curricula) and, at the
+control step a world's flag latches, records its base (x past the last riser, y, z, the terrain height under it)
+and the position of each wheel or foot. A base far to the side (|y| beyond half the stair width) or feet below
+the top mean the rule counted a robot that did not climb. Also, for every world's episode, how far the base got
+(the furthest base x before the episode ended), whether it ended early (a fall), to tell a robot that stands
+still from one that stalls at the first riser, and how much its heading turned in all (a robot that drives in
+circles turns many radians). For each episode that ended early, where it fell: its base (x from the first riser,
+y, z, tilt from upright) at the control step before the end; ``--approach-length 12`` puts the stairs out of
+reach, to tell falls on the stairs from falls on the flat. ``--sample-actions --sample-only 6 7`` samples only
+the wheel actions (the others act with the mean), to tell which action noise a policy relies on;
 ``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the
 control steps of every world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up,
-gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first
-riser (0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that
-stands at it; ``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints one
-line per latch, the counts, the furthest-x quantiles and the zones; ``--json`` writes them. Exit 2 on bad
+gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first riser
+(0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that stands at it;
+``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints one line per latch,
+the counts, the furthest-x quantiles, where the falls were and the zones; ``--json`` writes them. Exit 2 on bad
 input.
 """
 
@@ -44,6 +46,9 @@ class Args:
     """Risers; default the task's; 1 = single step."""
     max_steps: int | None = None
     """Control steps to run at most; default the episode length."""
+    approach_length: float | None = None
+    """Flat ground before the first riser [m]; default the task's. A long one (e.g. 12) makes the episode a
+    walk on the flat, to tell falls the stairs cause from falls of the gait itself."""
     json: Path | None = None
     """Also write the latches as JSON here."""
     sample_actions: bool = False
@@ -175,6 +180,12 @@ def probe(args: Args) -> dict:
     spec = checkpoint_spec(args.checkpoint)
     cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
     env_cfg = dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds)
+    if args.approach_length is not None:
+        try:
+            terrain = dataclasses.replace(env_cfg.terrain, approach_length=args.approach_length)
+        except ConfigError as err:  # e.g. not a whole number of grid cells: name this tool's flag
+            raise ConfigError("approach_length", err.message) from None
+        env_cfg = dataclasses.replace(env_cfg, terrain=terrain)
     if args.teacher is not None:
         from newton_stairs.runner import teacher_command_frame_of
 
@@ -199,7 +210,7 @@ def probe(args: Args) -> dict:
     latched, ended = np.zeros(args.worlds, bool), np.zeros(args.worlds, bool)
     furthest, ended_early = np.full(args.worlds, -np.inf), np.zeros(args.worlds, bool)
     turned, heading = np.zeros(args.worlds), None
-    rows = []
+    rows, falls = [], []
     steps = env.max_episode_length if args.max_steps is None else min(args.max_steps, env.max_episode_length)
     zones = ZoneStats(level.first_riser_x)
     q = env.scene.state_0.body_q.numpy().reshape(args.worlds, env.bodies, 7)
@@ -215,6 +226,7 @@ def probe(args: Args) -> dict:
                 obs["bc_weight"].cpu().numpy() if "bc_weight" in obs.keys() else None,
                 None if teacher is None else teacher(obs).cpu().numpy(),
             )
+            before, terrain_before = q, env.terrain_z.numpy()
             obs, _, dones, extras = env.step(actions)
             done = dones.cpu().numpy().astype(bool)
             climbed = env.climbed.numpy() != 0
@@ -245,6 +257,19 @@ def probe(args: Args) -> dict:
                 turned[going] += np.abs((now - heading + np.pi) % (2 * np.pi) - np.pi)[going]
             heading = now
             time_out = extras["time_outs"].cpu().numpy().astype(bool)
+            for w in np.nonzero(~ended & done & ~time_out)[0]:  # its state after the step is its next episode's
+                qx, qy = before[w, 0, 3], before[w, 0, 4]
+                falls.append(
+                    {
+                        "world": int(w),
+                        "step": step + 1,
+                        "base_x_from_first_riser": float(before[w, 0, 0] - level.first_riser_x),
+                        "base_y": float(before[w, 0, 1]),
+                        "base_z": float(before[w, 0, 2]),
+                        "terrain_z_under_base": float(terrain_before[w]),
+                        "tilt": float(np.arccos(np.clip(1 - 2 * (qx * qx + qy * qy), -1.0, 1.0))),
+                    }
+                )
             ended_early |= ~ended & done & ~time_out
             ended |= done
     actions = "mean"
@@ -263,7 +288,9 @@ def probe(args: Args) -> dict:
         "actions": actions,
         "first_riser_x": level.first_riser_x,
         "last_riser_x": level.last_riser_x,
+        "landing_end_x": level.last_riser_x + level.top_length,
         "latched": rows,
+        "falls": falls,
         "furthest_base_x": [float(x) for x in furthest],
         "heading_turned": [float(t) for t in turned],
         "ended_early": [bool(e) for e in ended_early],
@@ -273,12 +300,36 @@ def probe(args: Args) -> dict:
     }
 
 
+def fall_summary(report: dict) -> str:
+    """One line: how many episodes ended early, where their bases were (before the first riser, over the stairs
+    and the landing, past the landing's end) and the quartiles of |y| and tilt there."""
+    import numpy as np
+
+    falls = report["falls"]
+    if not falls:
+        return "falls: none"
+    x = np.array([f["base_x_from_first_riser"] for f in falls])
+    landing_end = report["landing_end_x"] - report["first_riser_x"]
+    before, past = int((x < 0).sum()), int((x >= landing_end).sum())
+
+    def quartiles(values):
+        return ", ".join(f"{v:.2f}" for v in np.quantile(values, [0.25, 0.5, 0.75]))
+
+    return (
+        f"falls: {len(falls)}, base before the first riser {before}, over the stairs and landing "
+        f"{len(falls) - before - past}, past the landing's end {past}; |y| [m] quartiles "
+        f"{quartiles([abs(f['base_y']) for f in falls])}, tilt [rad] quartiles {quartiles([f['tilt'] for f in falls])}"
+    )
+
+
 def main(args: Args) -> None:
     check(args.checkpoint.is_file(), "checkpoint", f"no such file: {args.checkpoint}")
     check_length(args.riser_height, RISER_HEIGHT_RANGE, "riser_height")
     check(args.worlds >= 1, "worlds", f"must be >= 1, got {args.worlds}")
     check(args.num_steps is None or args.num_steps >= 1, "num_steps", f"must be >= 1, got {args.num_steps}")
     check(args.max_steps is None or args.max_steps >= 1, "max_steps", f"must be >= 1, got {args.max_steps}")
+    check(args.approach_length is None or args.approach_length > 0, "approach_length",
+          f"must be > 0 m, got {args.approach_length}")  # fmt: skip
     check(not args.sample_only or args.sample_actions, "sample_only", "needs --sample-actions")
     check(all(i >= 0 for i in args.sample_only), "sample_only", f"action indices must be >= 0, got {args.sample_only}")
     offset = args.action_offset
@@ -313,6 +364,7 @@ def main(args: Args) -> None:
     )
     turned = np.quantile(report["heading_turned"], [0, 0.25, 0.5, 0.75, 1])
     print(f"heading turned over the episode [rad] (min, quartiles, max): {', '.join(f'{t:.1f}' for t in turned)}")
+    print(fall_summary(report))
 
     def vec(values):
         return "[" + ", ".join(f"{v:+.3f}" for v in values) + "]"

@@ -1,6 +1,7 @@
 """tools/climb_probe.py: the base and feet of each world at the step its ``climbed`` flag latches."""
 
 import json
+import math
 
 import pytest
 
@@ -88,6 +89,49 @@ def test_zones_report_the_teachers_leg_actions_and_bc_loss(load_tool, tmp_path, 
     assert f"L_bc {expected:.3f}" in capsys.readouterr().out
 
 
+@pytest.mark.slow
+def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, capsys):
+    """Leg targets at 1.5 rad (action 3.0 x scale 0.5) fold the wheeled robot's legs: both episodes end in
+    the first few steps, on the flat 3 m before the first riser that --approach-length puts there."""
+    from newton_stairs.config import AlgoCfg
+    from newton_stairs.runner import TrainCfg, latest_checkpoint, train
+
+    algo = AlgoCfg(hidden_dims=(16,), num_steps_per_env=4, num_mini_batches=1, num_learning_epochs=1)
+    cfg = TrainCfg(algo="ppo", num_envs=2, max_iterations=1, device="cpu", run_dir=tmp_path / "ppo", algo_cfg=algo)
+    train(cfg, progress=lambda _: None)
+    checkpoint = latest_checkpoint(tmp_path / "ppo")
+    _constant_actor(checkpoint, [3.0] * 6 + [0.0, 0.0])
+
+    tool = load_tool("climb_probe")
+    out = tmp_path / "probe.json"
+    args = tool.Args(checkpoint=checkpoint, riser_height=0.05, worlds=2, max_steps=50, approach_length=3.0, json=out)
+    tool.main(args)
+    report = json.loads(out.read_text())
+    # the stairs moved: first riser at 3 m, the last 4 treads of 0.5 m on, the 2 m landing after it
+    assert report["first_riser_x"] == pytest.approx(3.0) and report["landing_end_x"] == pytest.approx(7.0)
+    assert report["ended_early"] == [True, True] and [f["world"] for f in report["falls"]] == [0, 1]
+    for fall in report["falls"]:
+        assert 1 <= fall["step"] < 50
+        assert -3.2 < fall["base_x_from_first_riser"] < -2.8 and abs(fall["base_y"]) < 0.2  # near the spawn
+        assert fall["terrain_z_under_base"] == pytest.approx(0.0) and 0 <= fall["tilt"] <= math.pi
+    assert "falls: 2, base before the first riser 2, over the stairs and landing 0" in capsys.readouterr().out
+
+
+def test_fall_summary_counts_where_the_bases_were(load_tool):
+    tool = load_tool("climb_probe")
+    report = {"first_riser_x": 1.5, "landing_end_x": 5.5, "falls": []}
+    assert tool.fall_summary(report) == "falls: none"
+    # x from the first riser: before it, on the landing (ends 4.0 m on), exactly at and past its end
+    report["falls"] = [
+        {"base_x_from_first_riser": x, "base_y": y, "tilt": t}
+        for x, y, t in [(-0.5, 0.4, 0.8), (2.0, -1.0, 1.6), (4.0, 0.6, 0.4), (4.5, 0.0, 1.2)]
+    ]
+    line = tool.fall_summary(report)
+    assert line.startswith("falls: 4, base before the first riser 1, over the stairs and landing 1, past the landing's")
+    assert "end 2;" in line
+    assert "|y| [m] quartiles 0.30, 0.50, 0.70" in line and "tilt [rad] quartiles 0.70, 1.00, 1.30" in line
+
+
 def test_partly_sampled_adds_noise_only_on_the_chosen_actions(load_tool, tmp_path):
     import torch
 
@@ -119,6 +163,8 @@ def test_action_offset_adds_its_value_to_each_action(load_tool):
         (["--checkpoint", "missing.pt"], "--checkpoint"),
         (["--checkpoint", str(SHIPPED), "--riser-height", "0.6"], "--riser-height"),
         (["--checkpoint", str(SHIPPED), "--worlds", "0"], "--worlds"),
+        (["--checkpoint", str(SHIPPED), "--approach-length", "0"], "--approach-length"),
+        (["--checkpoint", str(SHIPPED), "--approach-length", "1.53"], "--approach-length"),
         (["--checkpoint", str(SHIPPED), "--sample-actions"], "--sample-actions"),
         (["--checkpoint", str(SHIPPED), "--sample-only", "6"], "--sample-only"),
         (["--checkpoint", str(SHIPPED), "--action-offset", "0", "nan"], "--action-offset"),
