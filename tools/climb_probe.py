@@ -226,7 +226,8 @@ def probe(args: Args) -> dict:
                 obs["bc_weight"].cpu().numpy() if "bc_weight" in obs.keys() else None,
                 None if teacher is None else teacher(obs).cpu().numpy(),
             )
-            before, terrain_before = q, env.terrain_z.numpy()
+            # copies: on CPU .numpy() is a view of the arrays that the step overwrites
+            before, terrain_before = q.copy(), env.terrain_z.numpy().copy()
             obs, _, dones, extras = env.step(actions)
             done = dones.cpu().numpy().astype(bool)
             climbed = env.climbed.numpy() != 0

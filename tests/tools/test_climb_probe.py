@@ -91,8 +91,9 @@ def test_zones_report_the_teachers_leg_actions_and_bc_loss(load_tool, tmp_path, 
 
 @pytest.mark.slow
 def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, capsys):
-    """Leg targets at 1.5 rad (action 3.0 x scale 0.5) fold the wheeled robot's legs: both episodes end in
-    the first few steps, on the flat 3 m before the first riser that --approach-length puts there."""
+    """Leg targets at 1.5 rad (action 3.0 x scale 0.5) fold the wheeled robot's legs and tip it over: both
+    episodes end in the first few steps, on the flat 3 m before the first riser that --approach-length puts
+    there."""
     from newton_stairs.config import AlgoCfg
     from newton_stairs.runner import TrainCfg, latest_checkpoint, train
 
@@ -113,7 +114,8 @@ def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, ca
     for fall in report["falls"]:
         assert 1 <= fall["step"] < 50
         assert -3.2 < fall["base_x_from_first_riser"] < -2.8 and abs(fall["base_y"]) < 0.2  # near the spawn
-        assert fall["terrain_z_under_base"] == pytest.approx(0.0) and 0 <= fall["tilt"] <= math.pi
+        # the pose of the step before the end, already tipping (the world's next spawn would be upright)
+        assert fall["terrain_z_under_base"] == pytest.approx(0.0) and 0.3 < fall["tilt"] <= math.pi
     assert "falls: 2, base before the first riser 2, over the stairs and landing 0" in capsys.readouterr().out
 
 
