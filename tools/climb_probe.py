@@ -10,7 +10,8 @@ the top mean the rule counted a robot that did not climb. Also, for every world'
 (the furthest base x before the episode ended), whether it ended early (a fall), to tell a robot that stands
 still from one that stalls at the first riser, and how much its heading turned in all (a robot that drives in
 circles turns many radians). For each episode that ended early, where it fell: its base (x from the first riser,
-y, z, tilt from upright) at the control step before the end; ``--approach-length 12`` puts the stairs out of
+y, z, tilt from upright) at the control step before the end, and the base and thigh contact forces of the
+ending step; ``--approach-length 12`` puts the stairs out of
 reach, to tell falls on the stairs from falls on the flat. ``--sample-actions --sample-only 6 7`` samples only
 the wheel actions (the others act with the mean), to tell which action noise a policy relies on;
 ``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the
@@ -258,6 +259,8 @@ def probe(args: Args) -> dict:
                 turned[going] += np.abs((now - heading + np.pi) % (2 * np.pi) - np.pi)[going]
             heading = now
             time_out = extras["time_outs"].cpu().numpy().astype(bool)
+            forbidden = env.scene.forbidden_forces  # base, left and right thigh: the step's sensor, kept by a reset
+            forbidden = None if forbidden is None else np.linalg.norm(forbidden.numpy(), axis=-1)
             for w in np.nonzero(~ended & done & ~time_out)[0]:  # its state after the step is its next episode's
                 qx, qy = before[w, 0, 3], before[w, 0, 4]
                 falls.append(
@@ -269,6 +272,7 @@ def probe(args: Args) -> dict:
                         "base_z": float(before[w, 0, 2]),
                         "terrain_z_under_base": float(terrain_before[w]),
                         "tilt": float(np.arccos(np.clip(1 - 2 * (qx * qx + qy * qy), -1.0, 1.0))),
+                        "forbidden_contact_force": None if forbidden is None else [float(f) for f in forbidden[w]],
                     }
                 )
             ended_early |= ~ended & done & ~time_out
@@ -303,7 +307,8 @@ def probe(args: Args) -> dict:
 
 def fall_summary(report: dict) -> str:
     """One line: how many episodes ended early, where their bases were (before the first riser, over the stairs
-    and the landing, past the landing's end) and the quartiles of |y| and tilt there."""
+    and the landing, past the landing's end), how many touched with the base or a thigh (the fall rule's
+    forbidden contacts) and the quartiles of |y| and tilt."""
     import numpy as np
 
     falls = report["falls"]
@@ -316,9 +321,18 @@ def fall_summary(report: dict) -> str:
     def quartiles(values):
         return ", ".join(f"{v:.2f}" for v in np.quantile(values, [0.25, 0.5, 0.75]))
 
+    import inspect
+
+    from newton_stairs.kernels import metrics
+
+    # the force above which the env's fall rule ends an episode (it calls compute_fall with the default)
+    threshold = inspect.signature(metrics.compute_fall).parameters["contact_threshold"].default
+    forces = [f["forbidden_contact_force"] for f in falls if f["forbidden_contact_force"] is not None]
+    touched = sum(max(f) > threshold for f in forces)
     return (
         f"falls: {len(falls)}, base before the first riser {before}, over the stairs and landing "
-        f"{len(falls) - before - past}, past the landing's end {past}; |y| [m] quartiles "
+        f"{len(falls) - before - past}, past the landing's end {past}; {touched} with a base or thigh contact "
+        f"(> {threshold:g} N in the ending step); |y| [m] quartiles "
         f"{quartiles([abs(f['base_y']) for f in falls])}, tilt [rad] quartiles {quartiles([f['tilt'] for f in falls])}"
     )
 

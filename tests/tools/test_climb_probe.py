@@ -116,7 +116,11 @@ def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, ca
         assert -3.2 < fall["base_x_from_first_riser"] < -2.8 and abs(fall["base_y"]) < 0.2  # near the spawn
         # the pose of the step before the end, already tipping (the world's next spawn would be upright)
         assert fall["terrain_z_under_base"] == pytest.approx(0.0) and 0.3 < fall["tilt"] <= math.pi
-    assert "falls: 2, base before the first riser 2, over the stairs and landing 0" in capsys.readouterr().out
+        # a tip-over: base and thigh sensors (the env's forbidden contacts) below the fall rule's 1 N
+        assert len(fall["forbidden_contact_force"]) == 3 and all(0 <= f <= 1 for f in fall["forbidden_contact_force"])
+    printed = capsys.readouterr().out
+    assert "falls: 2, base before the first riser 2, over the stairs and landing 0" in printed
+    assert "0 with a base or thigh contact (> 1 N in the ending step)" in printed
 
 
 def test_fall_summary_counts_where_the_bases_were(load_tool):
@@ -124,13 +128,16 @@ def test_fall_summary_counts_where_the_bases_were(load_tool):
     report = {"first_riser_x": 1.5, "landing_end_x": 5.5, "falls": []}
     assert tool.fall_summary(report) == "falls: none"
     # x from the first riser: before it, on the landing (ends 4.0 m on), exactly at and past its end
+    # forces [N] of base, left and right thigh: one thigh on a wall, one brush below the threshold, no sensor
+    forces = [[0.0, 95.6, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], None]
+    poses = [(-0.5, 0.4, 0.8), (2.0, -1.0, 1.6), (4.0, 0.6, 0.4), (4.5, 0.0, 1.2)]
     report["falls"] = [
-        {"base_x_from_first_riser": x, "base_y": y, "tilt": t}
-        for x, y, t in [(-0.5, 0.4, 0.8), (2.0, -1.0, 1.6), (4.0, 0.6, 0.4), (4.5, 0.0, 1.2)]
+        {"base_x_from_first_riser": x, "base_y": y, "tilt": t, "forbidden_contact_force": f}
+        for (x, y, t), f in zip(poses, forces, strict=True)
     ]
     line = tool.fall_summary(report)
     assert line.startswith("falls: 4, base before the first riser 1, over the stairs and landing 1, past the landing's")
-    assert "end 2;" in line
+    assert "end 2; 1 with a base or thigh contact (> 1 N in the ending step);" in line
     assert "|y| [m] quartiles 0.30, 0.50, 0.70" in line and "tilt [rad] quartiles 0.70, 1.00, 1.30" in line
 
 
