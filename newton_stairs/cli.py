@@ -525,6 +525,7 @@ def _sweep(
     trace_height: float,
     save_interval: int,
     jobs: int,
+    command_frame: str,
     algo_cfg: AlgoCfg,
 ) -> int:
     from newton_stairs.experiments import SweepCfg, sweep_perception
@@ -549,6 +550,7 @@ def _sweep(
         cot_heights=cot_heights,
         trace_height=trace_height,
         jobs=jobs,
+        command_frame=command_frame,
     )
     return sweep_perception(cfg)
 
@@ -574,6 +576,8 @@ _SWEEP_ARGS = """
         save_interval: Iterations between checkpoints.
         jobs: Training runs at once, each its own process on the device (output in <run>/stage.log), all of
             them before the measurements. 1: one P_x after the other.
+        command_frame: Frame of the velocity command the biped tracks, in training and in every probe: world
+            (the stairs' +x) or base, to continue a run trained before the world frame existed in its frame.
 """
 
 
@@ -597,6 +601,7 @@ def sweep_perception_cmd(
     trace_height: float = 0.10,
     save_interval: int = 100,
     jobs: int = 1,
+    command_frame: Literal["base", "world"] = "world",
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """Per height-scan length P_x: trains biped-stairs (PPO), then its max single step, cost of transport and
@@ -629,6 +634,7 @@ def reproduce_prior_knowledge_cmd(
     trace_height: float = 0.10,
     save_interval: int = 100,
     jobs: int = 1,
+    command_frame: Literal["base", "world"] = "world",
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """The prior-knowledge seed's comparison: the biped without the height scan (P_x = 0) and with the

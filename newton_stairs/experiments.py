@@ -412,9 +412,17 @@ class SweepCfg:
     jobs: int = 1
     """Training runs at once (each in its own process, all before the measurements); 1: one P_x after the
     other, each measured right after its training."""
+    command_frame: Literal["base", "world"] = "world"
+    """Frame of the velocity command the biped tracks, in training and in every probe (``CommandCfg.frame``):
+    "world" (the preset's) or "base", to continue runs trained before the world frame existed in their frame."""
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
+        check(
+            self.command_frame in ("base", "world"),
+            "command_frame",
+            f"must be 'base' or 'world', got {self.command_frame!r}",
+        )
         check(len(self.px) > 0, "px", "needs at least one P_x")
         check(len(set(self.px)) == len(self.px), "px", f"must not repeat a value, got {self.px}")
         for px in self.px:
@@ -495,8 +503,12 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         search = {"search": "bisect", "low": cfg.low, "high": cfg.high, "tolerance": cfg.tolerance}
         search["threshold"] = cfg.threshold
 
+    def task(px: float) -> EnvCfg:  # the biped of one P_x, in training and in its probes
+        preset = biped_stairs(height_scan_px=px)
+        return dataclasses.replace(preset, commands=dataclasses.replace(preset.commands, frame=cfg.command_frame))
+
     def train(px: float) -> TrainStage:
-        env_cfg = dataclasses.replace(biped_stairs(height_scan_px=px), num_envs=cfg.num_envs, seed=cfg.seed)
+        env_cfg = dataclasses.replace(task(px), num_envs=cfg.num_envs, seed=cfg.seed)
         train_cfg = TrainCfg(
             task="biped-stairs",
             algo="ppo",
@@ -514,7 +526,7 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
     rows, traces = [], {}
     for px in cfg.px:
         name = f"px{px:g}"
-        task_cfg = biped_stairs(height_scan_px=px)
+        task_cfg = task(px)
         if cfg.jobs > 1:
             checkpoint = trained[f"train/{name}"]
         else:
@@ -525,6 +537,7 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
             continue
         spec = PolicySpec(name, task_cfg, checkpoint=checkpoint, method="ppo")
         common = {"px": px, "checkpoint": str(checkpoint), "episodes": e.episodes, "eval_seed": e.seed}
+        common["command_frame"] = cfg.command_frame  # the probes' observation: a result of the other frame is stale
 
         def measure(spec=spec):
             if cfg.search == "bisect":
@@ -549,6 +562,7 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         cot_key = common | {"cot_heights": cfg.cot_heights}
         costs = cached_stage(f"cot/{name}", report / f"{name}_cot.json", cot_key, cot, budget, progress)
         trace_key = {"px": px, "checkpoint": str(checkpoint), "trace_height": cfg.trace_height}
+        trace_key["command_frame"] = cfg.command_frame
         trace_key |= {"trace_seconds": cfg.trace_seconds, "eval_seed": e.seed}
         traced = cached_stage(f"trace/{name}", report / f"{name}_trace.json", trace_key, trace, budget, progress)
         if measured is not None:

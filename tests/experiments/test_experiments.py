@@ -182,6 +182,21 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
     assert all(r["probes"][0][0] == 0.05 for r in rows)  # bisection probes low first
 
 
+def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys):
+    """--command-frame base trains and probes in the base frame; the other frame measures again (its probes
+    observe the command differently), while the finished training stays."""
+    argv = ["reproduce", "prior-knowledge", "--root", str(tmp_path), "--px", "0.75", *SWEEP_FAST, *TINY]
+    assert main([*argv, "--command-frame", "base"]) == 0
+    run = json.loads((tmp_path / "px0.75" / "config.json").read_text())
+    assert run["env"]["commands"]["frame"] == "base"
+    assert json.loads((tmp_path / "report" / "px0.75.json").read_text())["command_frame"] == "base"
+    capsys.readouterr()
+    assert main([*argv, "--command-frame", "world"]) == 0
+    statuses = _statuses(capsys.readouterr().out)
+    assert statuses == {"train/px0.75": "skipped", "measure/px0.75": "ran", "cot/px0.75": "ran", "trace/px0.75": "ran"}
+    assert json.loads((tmp_path / "report" / "px0.75.json").read_text())["command_frame"] == "world"
+
+
 def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
     argv = ["reproduce", "prior-knowledge", "--root", str(tmp_path), "--cot-heights", "0.1", "--trace-height", "0.1"]
     assert main([*argv, "--grid-step", "0.45", *TINY, "--jobs", "2"]) == 0
