@@ -10,17 +10,16 @@ the top mean the rule counted a robot that did not climb. Also, for every world'
 (the furthest base x before the episode ended), whether it ended early (a fall), to tell a robot that stands
 still from one that stalls at the first riser, and how much its heading turned in all (a robot that drives in
 circles turns many radians). For each episode that ended early, where it fell: its base (x from the first riser,
-y, z, tilt from upright) at the control step before the end, and the base and thigh contact forces of the
-ending step; ``--approach-length 12`` puts the stairs out of
-reach, to tell falls on the stairs from falls on the flat. ``--sample-actions --sample-only 6 7`` samples only
-the wheel actions (the others act with the mean), to tell which action noise a policy relies on;
-``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the
-control steps of every world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up,
-gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first riser
-(0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that stands at it;
-``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints one line per latch,
-the counts, the furthest-x quantiles, where the falls were and the zones; ``--json`` writes them. Exit 2 on bad
-input.
+y, z, tilt from upright) at the control step before the end, and the base and thigh contact forces of the ending
+step; ``--approach-length 12`` puts the stairs out of reach, to tell falls on the stairs from falls on the flat.
+``--sample-actions --sample-only 6 7`` samples only the wheel actions (the others act with the mean), to tell
+which action noise a policy relies on; ``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action
+taken (here the wheels'). Also, over the control steps of every world's episode, the actions taken and (wheeled
+biped) contact gates ``[w, gate_up, gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the
+first riser, and at the first riser (0.25 m before it to 0.05 m past it), to tell a robot that pushes against
+the riser from one that stands at it; ``--teacher`` adds a teacher's leg actions on the same states and L_bc
+against them. Prints one line per latch, the counts, the furthest-x quantiles, where the falls were and the
+zones; ``--json`` writes them. Exit 2 on bad input.
 """
 
 from __future__ import annotations
@@ -309,7 +308,11 @@ def fall_summary(report: dict) -> str:
     """One line: how many episodes ended early, where their bases were (before the first riser, over the stairs
     and the landing, past the landing's end), how many touched with the base or a thigh (the fall rule's
     forbidden contacts) and the quartiles of |y| and tilt."""
+    import inspect
+
     import numpy as np
+
+    from newton_stairs.kernels import metrics
 
     falls = report["falls"]
     if not falls:
@@ -320,10 +323,6 @@ def fall_summary(report: dict) -> str:
 
     def quartiles(values):
         return ", ".join(f"{v:.2f}" for v in np.quantile(values, [0.25, 0.5, 0.75]))
-
-    import inspect
-
-    from newton_stairs.kernels import metrics
 
     # the force above which the env's fall rule ends an episode (it calls compute_fall with the default)
     threshold = inspect.signature(metrics.compute_fall).parameters["contact_threshold"].default
