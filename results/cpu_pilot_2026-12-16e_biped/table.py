@@ -5,7 +5,14 @@ from pathlib import Path
 
 import numpy as np
 
-RUNS = ["gpu_it1999", "base-ent0.005_it2199", "world-ent0.005_it2199", "world-ent0.01_it2199", "world-ent0.01_it2699"]
+RUNS = [
+    "gpu_it1999",
+    "base-ent0.005_it2199",
+    "base-ent0.01_it2199",
+    "world-ent0.005_it2199",
+    "world-ent0.01_it2199",
+    "world-ent0.01_it2699",
+]
 print(
     "| run | biped | probe | climb latched | ended early | falls: before riser / stairs+landing / past it "
     "| with base or thigh contact | median abs(y) [m] | median tilt [rad] | median time of fall [s] "
