@@ -11,15 +11,15 @@ the top mean the rule counted a robot that did not climb. Also, for every world'
 still from one that stalls at the first riser, and how much its heading turned in all (a robot that drives in
 circles turns many radians). For each episode that ended early, where it fell: its base (x from the first riser,
 y, z, tilt from upright) at the control step before the end, and the base and thigh contact forces of the ending
-step; ``--approach-length 12`` puts the stairs out of reach, to tell falls on the stairs from falls on the flat.
-``--sample-actions --sample-only 6 7`` samples only the wheel actions (the others act with the mean), to tell
-which action noise a policy relies on; ``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action
-taken (here the wheels'). Also, over the control steps of every world's episode, the actions taken and (wheeled
-biped) contact gates ``[w, gate_up, gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the
-first riser, and at the first riser (0.25 m before it to 0.05 m past it), to tell a robot that pushes against
-the riser from one that stands at it; ``--teacher`` adds a teacher's leg actions on the same states and L_bc
-against them. Prints one line per latch, the counts, the furthest-x quantiles, where the falls were and the
-zones; ``--json`` writes them. Exit 2 on bad input.
+step; ``--approach-length 12`` puts the stairs out of reach, to tell falls on the stairs from falls on the flat,
+and ``--wall-height 0`` removes the side walls. ``--sample-actions --sample-only 6 7`` samples only the wheel
+actions (the others act with the mean), to tell which action noise a policy relies on; ``--action-offset 0 0 0 0
+0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the control steps of every
+world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up, gate_down]`` in two zones of
+base x: on the flat, more than 0.8 m before the first riser, and at the first riser (0.25 m before it to 0.05 m
+past it), to tell a robot that pushes against the riser from one that stands at it; ``--teacher`` adds a
+teacher's leg actions on the same states and L_bc against them. Prints one line per latch, the counts, the
+furthest-x quantiles, where the falls were and the zones; ``--json`` writes them. Exit 2 on bad input.
 """
 
 from __future__ import annotations
@@ -49,6 +49,9 @@ class Args:
     approach_length: float | None = None
     """Flat ground before the first riser [m]; default the task's. A long one (e.g. 12) makes the episode a
     walk on the flat, to tell falls the stairs cause from falls of the gait itself."""
+    wall_height: float | None = None
+    """Side walls this much above the top landing [m]; default the task's; 0: none, to tell falls the walls
+    cause (a thigh on a wall, or the height scan reading a wall as a step) from the others."""
     json: Path | None = None
     """Also write the latches as JSON here."""
     sample_actions: bool = False
@@ -186,6 +189,10 @@ def probe(args: Args) -> dict:
         except ConfigError as err:  # e.g. not a whole number of grid cells: name this tool's flag
             raise ConfigError("approach_length", err.message) from None
         env_cfg = dataclasses.replace(env_cfg, terrain=terrain)
+    if args.wall_height is not None:
+        env_cfg = dataclasses.replace(
+            env_cfg, terrain=dataclasses.replace(env_cfg.terrain, wall_height=args.wall_height)
+        )
     if args.teacher is not None:
         from newton_stairs.runner import teacher_command_frame_of
 
@@ -293,6 +300,7 @@ def probe(args: Args) -> dict:
         "first_riser_x": level.first_riser_x,
         "last_riser_x": level.last_riser_x,
         "landing_end_x": level.last_riser_x + level.top_length,
+        "wall_height": level.wall_height,
         "latched": rows,
         "falls": falls,
         "furthest_base_x": [float(x) for x in furthest],
@@ -344,6 +352,8 @@ def main(args: Args) -> None:
     check(args.max_steps is None or args.max_steps >= 1, "max_steps", f"must be >= 1, got {args.max_steps}")
     check(args.approach_length is None or args.approach_length > 0, "approach_length",
           f"must be > 0 m, got {args.approach_length}")  # fmt: skip
+    check(args.wall_height is None or args.wall_height >= 0, "wall_height",
+          f"must be >= 0 m (0: no walls), got {args.wall_height}")  # fmt: skip
     check(not args.sample_only or args.sample_actions, "sample_only", "needs --sample-actions")
     check(all(i >= 0 for i in args.sample_only), "sample_only", f"action indices must be >= 0, got {args.sample_only}")
     offset = args.action_offset

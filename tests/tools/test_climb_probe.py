@@ -1,5 +1,6 @@
 """tools/climb_probe.py: the base and feet of each world at the step its ``climbed`` flag latches."""
 
+import dataclasses
 import json
 import math
 
@@ -18,6 +19,7 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
     report = json.loads(out.read_text())
     assert report["worlds"] == 2 and report["control_steps"] == 3 and report["riser_height"] == 0.05
     assert report["top_height"] == pytest.approx(5 * 0.05) and report["stair_half_width"] == pytest.approx(0.75)
+    assert report["wall_height"] == pytest.approx(0.5)  # the task's side walls
     # three steps from the spawn, 1.5 m before the first riser: nobody is on the landing yet
     assert report["latched"] == []
     # how far each base got in those three steps: near the spawn (x = 0), nobody ended early
@@ -106,8 +108,9 @@ def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, ca
     tool = load_tool("climb_probe")
     out = tmp_path / "probe.json"
     args = tool.Args(checkpoint=checkpoint, riser_height=0.05, worlds=2, max_steps=50, approach_length=3.0, json=out)
-    tool.main(args)
+    tool.main(dataclasses.replace(args, wall_height=0.0))
     report = json.loads(out.read_text())
+    assert report["wall_height"] == 0.0  # the task's 0.5 m walls removed
     # the stairs moved: first riser at 3 m, the last 4 treads of 0.5 m on, the 2 m landing after it
     assert report["first_riser_x"] == pytest.approx(3.0) and report["landing_end_x"] == pytest.approx(7.0)
     assert report["ended_early"] == [True, True] and [f["world"] for f in report["falls"]] == [0, 1]
@@ -174,6 +177,7 @@ def test_action_offset_adds_its_value_to_each_action(load_tool):
         (["--checkpoint", str(SHIPPED), "--worlds", "0"], "--worlds"),
         (["--checkpoint", str(SHIPPED), "--approach-length", "0"], "--approach-length"),
         (["--checkpoint", str(SHIPPED), "--approach-length", "1.53"], "--approach-length"),
+        (["--checkpoint", str(SHIPPED), "--wall-height", "-0.1"], "--wall-height"),
         (["--checkpoint", str(SHIPPED), "--sample-actions"], "--sample-actions"),
         (["--checkpoint", str(SHIPPED), "--sample-only", "6"], "--sample-only"),
         (["--checkpoint", str(SHIPPED), "--action-offset", "0", "nan"], "--action-offset"),
