@@ -7,6 +7,7 @@ import numpy as np
 
 RUNS = [
     "gpu_it1999",
+    "gpu_it1999_no_walls",
     "base-ent0.005_it2199",
     "base-ent0.01_it2199",
     "world-ent0.005_it2199",
