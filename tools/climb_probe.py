@@ -13,13 +13,14 @@ circles turns many radians). For each episode that ended early, where it fell: i
 y, z, tilt from upright) at the control step before the end, and the base and thigh contact forces of the ending
 step; ``--approach-length 12`` puts the stairs out of reach, to tell falls on the stairs from falls on the flat,
 and ``--wall-height 0`` removes the side walls. ``--sample-actions --sample-only 6 7`` samples only the wheel
-actions (the others act with the mean), to tell which action noise a policy relies on; ``--action-offset 0 0 0 0
-0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the control steps of every
-world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up, gate_down]`` in two zones of
-base x: on the flat, more than 0.8 m before the first riser, and at the first riser (0.25 m before it to 0.05 m
-past it), to tell a robot that pushes against the riser from one that stands at it; ``--teacher`` adds a
-teacher's leg actions on the same states and L_bc against them. Prints one line per latch, the counts, the
-furthest-x quantiles, where the falls were and the zones; ``--json`` writes them. Exit 2 on bad input.
+actions (the others act with the mean), to tell which action noise a policy relies on;
+``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the
+control steps of every world's episode, the actions taken and (wheeled biped) contact gates
+``[w, gate_up, gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at
+the first riser (0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one
+that stands at it; ``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints
+one line per latch, the counts, the furthest-x quantiles, where the falls were and the zones; ``--json`` writes
+them. Exit 2 on bad input.
 """
 
 from __future__ import annotations
