@@ -184,16 +184,14 @@ def probe(args: Args) -> dict:
     spec = checkpoint_spec(args.checkpoint)
     cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
     env_cfg = dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds)
-    if args.approach_length is not None:
+    overrides = {"approach_length": args.approach_length, "wall_height": args.wall_height}
+    overrides = {name: value for name, value in overrides.items() if value is not None}
+    if overrides:
         try:
-            terrain = dataclasses.replace(env_cfg.terrain, approach_length=args.approach_length)
-        except ConfigError as err:  # e.g. not a whole number of grid cells: name this tool's flag
-            raise ConfigError("approach_length", err.message) from None
+            terrain = dataclasses.replace(env_cfg.terrain, **overrides)
+        except ConfigError as err:  # TerrainCfg's checks (e.g. whole grid cells), named as this tool's flags
+            raise ConfigError(err.field.removeprefix("terrain."), err.message) from None
         env_cfg = dataclasses.replace(env_cfg, terrain=terrain)
-    if args.wall_height is not None:
-        env_cfg = dataclasses.replace(
-            env_cfg, terrain=dataclasses.replace(env_cfg.terrain, wall_height=args.wall_height)
-        )
     if args.teacher is not None:
         from newton_stairs.runner import teacher_command_frame_of
 
@@ -266,9 +264,11 @@ def probe(args: Args) -> dict:
                 turned[going] += np.abs((now - heading + np.pi) % (2 * np.pi) - np.pi)[going]
             heading = now
             time_out = extras["time_outs"].cpu().numpy().astype(bool)
-            forbidden = env.scene.forbidden_forces  # base, left and right thigh: the step's sensor, kept by a reset
-            forbidden = None if forbidden is None else np.linalg.norm(forbidden.numpy(), axis=-1)
-            for w in np.nonzero(~ended & done & ~time_out)[0]:  # its state after the step is its next episode's
+            ending = np.nonzero(~ended & done & ~time_out)[0]
+            if ending.size:  # base, left and right thigh: the step's sensor, which a reset leaves as it was
+                sensor = env.scene.forbidden_forces
+                forces = None if sensor is None else np.linalg.norm(sensor.numpy(), axis=-1)
+            for w in ending:  # its state after the step is its next episode's
                 qx, qy = before[w, 0, 3], before[w, 0, 4]
                 falls.append(
                     {
@@ -279,7 +279,7 @@ def probe(args: Args) -> dict:
                         "base_z": float(before[w, 0, 2]),
                         "terrain_z_under_base": float(terrain_before[w]),
                         "tilt": float(np.arccos(np.clip(1 - 2 * (qx * qx + qy * qy), -1.0, 1.0))),
-                        "forbidden_contact_force": None if forbidden is None else [float(f) for f in forbidden[w]],
+                        "forbidden_contact_force": None if forces is None else [float(f) for f in forces[w]],
                     }
                 )
             ended_early |= ~ended & done & ~time_out
@@ -353,8 +353,6 @@ def main(args: Args) -> None:
     check(args.max_steps is None or args.max_steps >= 1, "max_steps", f"must be >= 1, got {args.max_steps}")
     check(args.approach_length is None or args.approach_length > 0, "approach_length",
           f"must be > 0 m, got {args.approach_length}")  # fmt: skip
-    check(args.wall_height is None or args.wall_height >= 0, "wall_height",
-          f"must be >= 0 m (0: no walls), got {args.wall_height}")  # fmt: skip
     check(not args.sample_only or args.sample_actions, "sample_only", "needs --sample-actions")
     check(all(i >= 0 for i in args.sample_only), "sample_only", f"action indices must be >= 0, got {args.sample_only}")
     offset = args.action_offset
