@@ -1,4 +1,5 @@
-"""Prints the README's probe table from probes/<run>/<biped>/<probe>.json (python table.py, in this folder)."""
+"""Prints the README's probe table and the per-fall numbers of its text, from probes/<run>/<biped>/<probe>.json
+(python table.py, in this folder)."""
 
 import json
 from pathlib import Path
@@ -42,3 +43,25 @@ for run in RUNS:
                 f"| {median('base_y')} | {median('tilt')} | {median('step', dt, '.1f')} "
                 f"| {np.median(r['furthest_base_x']):.2f} | {np.median(r['heading_turned']):.1f} |"
             )
+
+
+def details():
+    """The README's other per-fall numbers of the GPU bipeds (it. 1999) on the flat, from the same JSON."""
+    for run, biped in (("gpu_it1999", "px0.75"), ("gpu_it1999", "px0"), ("gpu_it1999_no_walls", "px0")):
+        r = json.loads((Path("probes") / run / biped / "flat.json").read_text())
+        falls, early = r["falls"], np.array(r["ended_early"])
+        lasted = np.array(r["furthest_base_x"])[~early]
+        forces = [max(f["forbidden_contact_force"]) for f in falls]
+        # forward progress of a falling episode: base x at its fall over its time [m/s] (control step 0.02 s)
+        speed = [(f["base_x_from_first_riser"] + r["first_riser_x"]) / (f["step"] * 0.02) for f in falls]
+        print(
+            f"{run} {biped} flat: {len(lasted)} episodes lasted, furthest x median "
+            f"{np.median(lasted) if lasted.size else float('nan'):.1f} m; falls {len(falls)}: base y > 0 in "
+            f"{sum(f['base_y'] > 0 for f in falls)}, |y| {min(abs(f['base_y']) for f in falls):.1f}-"
+            f"{max(abs(f['base_y']) for f in falls):.1f} m, largest contact force {min(forces):.0f}-"
+            f"{max(forces):.0f} N, "
+            f"forward progress median {np.median(speed):.2f} m/s"
+        )
+
+
+details()
