@@ -18,6 +18,7 @@ One module per concern, each kernel beside the launcher the env calls:
   offset and last-riser x, at reset.
 - ``curriculum``: terrain levels (legged_gym rule) and the command range widened on tracking
   (prior-knowledge seed), on device at reset.
+- ``commands``: the per-step yaw-rate command that holds a heading (legged_gym's heading command).
 - ``resets``: world resets (spawn noise, commands), done flags, pushes, and the device RNG seed that
   keeps captured graphs drawing fresh numbers.
 

@@ -526,6 +526,7 @@ def _sweep(
     save_interval: int,
     jobs: int,
     command_frame: str,
+    heading_stiffness: float,
     algo_cfg: AlgoCfg,
 ) -> int:
     from newton_stairs.experiments import SweepCfg, sweep_perception
@@ -551,6 +552,7 @@ def _sweep(
         trace_height=trace_height,
         jobs=jobs,
         command_frame=command_frame,
+        heading_stiffness=heading_stiffness,
     )
     return sweep_perception(cfg)
 
@@ -578,6 +580,8 @@ _SWEEP_ARGS = """
             them before the measurements. 1: one P_x after the other.
         command_frame: Frame of the velocity command the biped tracks, in training and in every probe: world
             (the stairs' +x) or base, to continue a run trained before the world frame existed in its frame.
+        heading_stiffness: Heading hold [1/s], in training and in every probe: each control step the yaw-rate
+            command becomes clip(k * heading error to the stairs' +x, +-1 rad/s) (legged_gym uses 0.5); 0: off.
 """
 
 
@@ -602,6 +606,7 @@ def sweep_perception_cmd(
     save_interval: int = 100,
     jobs: int = 1,
     command_frame: Literal["base", "world"] = "world",
+    heading_stiffness: float = 0.0,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """Per height-scan length P_x: trains biped-stairs (PPO), then its max single step, cost of transport and
@@ -635,6 +640,7 @@ def reproduce_prior_knowledge_cmd(
     save_interval: int = 100,
     jobs: int = 1,
     command_frame: Literal["base", "world"] = "world",
+    heading_stiffness: float = 0.0,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """The prior-knowledge seed's comparison: the biped without the height scan (P_x = 0) and with the

@@ -175,6 +175,7 @@ class TerrainCfg:
             f"must be in [0, {self.level_count - 1}], got {self.init_level_max}",
         )
         check(self.cell_size > 0, "terrain.cell_size", f"must be > 0, got {self.cell_size}")
+        check(self.top_length > 0, "terrain.top_length", f"must be > 0 m, got {self.top_length}")
         check(self.wall_height >= 0, "terrain.wall_height", f"must be >= 0 (0: no walls), got {self.wall_height}")
         steps = self.approach_length / self.cell_size
         check(
@@ -203,6 +204,13 @@ class CommandCfg:
     lin_vel_y_range: tuple[float, float] = (0.0, 0.0)
     yaw_rate_range: tuple[float, float] = (0.0, 0.0)
     """[rad/s]"""
+    heading_stiffness: float = 0.0
+    """[1/s] > 0 holds the heading of world +x (the stairs' direction): every control step the yaw-rate
+    command becomes clip(heading_stiffness * wrap(0 - yaw), +-heading_max_yaw_rate) (legged_gym's
+    heading_command, which uses 0.5), so a gait that turns away is told to turn back; 0 keeps the
+    per-episode yaw_rate_range draw."""
+    heading_max_yaw_rate: float = 1.0
+    """[rad/s] Bound of the heading-hold yaw-rate command."""
     curriculum: bool = False
     """Widen lin_vel_x_range by curriculum_step on both sides when tracking reaches the threshold."""
     curriculum_threshold: float = 0.8
@@ -223,6 +231,22 @@ class CommandCfg:
             f"must be in (0, 1], got {self.curriculum_threshold}",
         )
         check(self.curriculum_step >= 0, "commands.curriculum_step", f"must be >= 0, got {self.curriculum_step}")
+        check(
+            math.isfinite(self.heading_stiffness) and self.heading_stiffness >= 0,
+            "commands.heading_stiffness",
+            f"must be >= 0 (0: off), got {self.heading_stiffness}",
+        )
+        check(
+            math.isfinite(self.heading_max_yaw_rate) and self.heading_max_yaw_rate > 0,
+            "commands.heading_max_yaw_rate",
+            f"must be > 0, got {self.heading_max_yaw_rate}",
+        )
+        check(
+            self.heading_stiffness == 0 or tuple(self.yaw_rate_range) == (0.0, 0.0),
+            "commands.yaw_rate_range",
+            f"must be (0, 0) with commands.heading_stiffness > 0 (the heading hold sets the yaw-rate command), "
+            f"got {self.yaw_rate_range}",
+        )
 
 
 RewardPreset = Literal["contact_guided", "prior_knowledge"]

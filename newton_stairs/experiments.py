@@ -415,9 +415,17 @@ class SweepCfg:
     command_frame: Literal["base", "world"] = "world"
     """Frame of the velocity command the biped tracks, in training and in every probe (``CommandCfg.frame``):
     "world" (the preset's) or "base", to continue runs trained before the world frame existed in their frame."""
+    heading_stiffness: float = 0.0
+    """[1/s] Heading hold of the biped's yaw-rate command, in training and in every probe
+    (``CommandCfg.heading_stiffness``); 0: off (the preset's)."""
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
+        check(
+            math.isfinite(self.heading_stiffness) and self.heading_stiffness >= 0,
+            "heading_stiffness",
+            f"must be >= 0 (0: off), got {self.heading_stiffness}",
+        )
         check(
             self.command_frame in ("base", "world"),
             "command_frame",
@@ -505,7 +513,10 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
 
     def task(px: float) -> EnvCfg:  # the biped of one P_x, in training and in its probes
         preset = biped_stairs(height_scan_px=px)
-        return dataclasses.replace(preset, commands=dataclasses.replace(preset.commands, frame=cfg.command_frame))
+        commands = dataclasses.replace(
+            preset.commands, frame=cfg.command_frame, heading_stiffness=cfg.heading_stiffness
+        )
+        return dataclasses.replace(preset, commands=commands)
 
     def train(px: float) -> TrainStage:
         env_cfg = dataclasses.replace(task(px), num_envs=cfg.num_envs, seed=cfg.seed)
@@ -538,6 +549,9 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         spec = PolicySpec(name, task_cfg, checkpoint=checkpoint, method="ppo")
         common = {"px": px, "checkpoint": str(checkpoint), "episodes": e.episodes, "eval_seed": e.seed}
         common["command_frame"] = cfg.command_frame  # the probes' observation: a result of the other frame is stale
+        # the probes' yaw-rate command; keyed only when on, so results stored before it existed stay finished
+        heading = {"heading_stiffness": cfg.heading_stiffness} if cfg.heading_stiffness else {}
+        common |= heading
 
         def measure(spec=spec):
             if cfg.search == "bisect":
@@ -563,6 +577,7 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         costs = cached_stage(f"cot/{name}", report / f"{name}_cot.json", cot_key, cot, budget, progress)
         trace_key = {"px": px, "checkpoint": str(checkpoint), "trace_height": cfg.trace_height}
         trace_key["command_frame"] = cfg.command_frame
+        trace_key |= heading
         trace_key |= {"trace_seconds": cfg.trace_seconds, "eval_seed": e.seed}
         traced = cached_stage(f"trace/{name}", report / f"{name}_trace.json", trace_key, trace, budget, progress)
         if measured is not None:

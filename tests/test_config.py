@@ -47,6 +47,27 @@ def test_command_frame_names_the_field():
     assert err.value.field == "commands.frame" and "'base' or 'world'" in str(err.value)
 
 
+@pytest.mark.parametrize(
+    "kwargs, field, message",
+    [
+        ({"heading_stiffness": -0.5}, "commands.heading_stiffness", "must be >= 0 (0: off), got -0.5"),
+        ({"heading_stiffness": float("nan")}, "commands.heading_stiffness", "must be >= 0 (0: off), got nan"),
+        ({"heading_max_yaw_rate": 0.0}, "commands.heading_max_yaw_rate", "must be > 0, got 0.0"),
+        (
+            {"heading_stiffness": 0.5, "yaw_rate_range": (-0.5, 0.5)},
+            "commands.yaw_rate_range",
+            "must be (0, 0) with commands.heading_stiffness > 0",
+        ),
+    ],
+)
+def test_heading_hold_names_the_field(kwargs, field, message):
+    assert CommandCfg().heading_stiffness == 0.0  # off unless asked for: runs saved before it load unchanged
+    CommandCfg(heading_stiffness=0.5)
+    with pytest.raises(ConfigError) as err:
+        CommandCfg(**kwargs)
+    assert err.value.field == field and message in str(err.value)
+
+
 @pytest.mark.parametrize("value", [0.05, 0.2, 0.5])
 def test_check_length_accepts_the_closed_range(value):
     check_length(value, RISER_HEIGHT_RANGE, "riser_height")

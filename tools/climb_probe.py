@@ -8,19 +8,20 @@ control step a world's flag latches, records its base (x past the last riser, y,
 and the position of each wheel or foot. A base far to the side (|y| beyond half the stair width) or feet below
 the top mean the rule counted a robot that did not climb. Also, for every world's episode, how far the base got
 (the furthest base x before the episode ended), whether it ended early (a fall), to tell a robot that stands
-still from one that stalls at the first riser, and how much its heading turned in all (a robot that drives in
-circles turns many radians). For each episode that ended early, where it fell: its base (x from the first riser,
-y, z, tilt from upright) at the control step before the end, and the base and thigh contact forces of the ending
-step; ``--approach-length 12`` puts the stairs out of reach, to tell falls on the stairs from falls on the flat,
-and ``--wall-height 0`` removes the side walls. ``--sample-actions --sample-only 6 7`` samples only the wheel
-actions (the others act with the mean), to tell which action noise a policy relies on;
-``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the
-control steps of every world's episode, the actions taken and (wheeled biped) contact gates
-``[w, gate_up, gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at
-the first riser (0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one
-that stands at it; ``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints
-one line per latch, the counts, the furthest-x quantiles, where the falls were and the zones; ``--json`` writes
-them. Exit 2 on bad input.
+still from one that stalls at the first riser, how much its heading turned in all (a robot that drives in
+circles turns many radians) and how far it got from the stairs' heading (+x). For each episode that ended early,
+where it fell: its base (x from the first riser, y, z, tilt from upright) at the control step before the end, and
+the base and thigh contact forces of the ending step. ``--approach-length 12`` puts the stairs out of reach, to
+tell falls on the stairs from falls on the flat; ``--top-length 10`` lengthens the top landing, to tell falls off
+its far edge from the others; ``--wall-height 0`` removes the side walls; ``--heading-stiffness 0.5`` turns on
+the heading hold of the yaw-rate command. ``--sample-actions --sample-only 6 7`` samples only the wheel actions
+(the others act with the mean), to tell which action noise a policy relies on; ``--action-offset 0 0 0 0 0 0 0.5
+0.5`` adds a constant to every action taken (here the wheels'). Also, over the control steps of every world's
+episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up, gate_down]`` in two zones of base x:
+on the flat, more than 0.8 m before the first riser, and at the first riser (0.25 m before it to 0.05 m past
+it), to tell a robot that pushes against the riser from one that stands at it; ``--teacher`` adds a teacher's leg
+actions on the same states and L_bc against them. Prints one line per latch, the counts, the furthest-x
+quantiles, the heading, where the falls were and the zones; ``--json`` writes them. Exit 2 on bad input.
 """
 
 from __future__ import annotations
@@ -50,9 +51,15 @@ class Args:
     approach_length: float | None = None
     """Flat ground before the first riser [m]; default the task's. A long one (e.g. 12) makes the episode a
     walk on the flat, to tell falls the stairs cause from falls of the gait itself."""
+    top_length: float | None = None
+    """Top landing depth [m]; default the task's. A long one (e.g. 10) keeps a robot that climbed on the landing
+    for the rest of the episode, to tell falls off the landing's far edge from the others."""
     wall_height: float | None = None
     """Side walls this much above the top landing [m]; default the task's; 0: none, to tell falls the walls
     cause (a thigh on a wall, or the height scan reading a wall as a step) from the others."""
+    heading_stiffness: float | None = None
+    """Heading hold of the yaw-rate command [1/s] (``commands.heading_stiffness``); default the run's. E.g. 0.5
+    on a run trained without it, to tell whether a gait that turns away follows a yaw command back."""
     json: Path | None = None
     """Also write the latches as JSON here."""
     sample_actions: bool = False
@@ -184,7 +191,8 @@ def probe(args: Args) -> dict:
     spec = checkpoint_spec(args.checkpoint)
     cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
     env_cfg = dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds)
-    overrides = {"approach_length": args.approach_length, "wall_height": args.wall_height}
+    overrides = {"approach_length": args.approach_length, "top_length": args.top_length}
+    overrides["wall_height"] = args.wall_height
     overrides = {name: value for name, value in overrides.items() if value is not None}
     if overrides:
         try:
@@ -192,6 +200,12 @@ def probe(args: Args) -> dict:
         except ConfigError as err:  # TerrainCfg's checks (e.g. whole grid cells), named as this tool's flags
             raise ConfigError(err.field.removeprefix("terrain."), err.message) from None
         env_cfg = dataclasses.replace(env_cfg, terrain=terrain)
+    if args.heading_stiffness is not None:
+        try:
+            commands = dataclasses.replace(env_cfg.commands, heading_stiffness=args.heading_stiffness)
+        except ConfigError as err:  # CommandCfg's checks, named as this tool's flag
+            raise ConfigError(err.field.removeprefix("commands."), err.message) from None
+        env_cfg = dataclasses.replace(env_cfg, commands=commands)
     if args.teacher is not None:
         from newton_stairs.runner import teacher_command_frame_of
 
@@ -215,7 +229,7 @@ def probe(args: Args) -> dict:
     riser_x = env.last_riser_x.numpy()
     latched, ended = np.zeros(args.worlds, bool), np.zeros(args.worlds, bool)
     furthest, ended_early = np.full(args.worlds, -np.inf), np.zeros(args.worlds, bool)
-    turned, heading = np.zeros(args.worlds), None
+    turned, heading, off_heading = np.zeros(args.worlds), None, np.zeros(args.worlds)
     rows, falls = [], []
     steps = env.max_episode_length if args.max_steps is None else min(args.max_steps, env.max_episode_length)
     zones = ZoneStats(level.first_riser_x)
@@ -263,6 +277,7 @@ def probe(args: Args) -> dict:
             if heading is not None:  # |change of heading| this step, wrapped to [-pi, pi)
                 turned[going] += np.abs((now - heading + np.pi) % (2 * np.pi) - np.pi)[going]
             heading = now
+            off_heading[going] = np.maximum(off_heading[going], np.abs(now)[going])
             time_out = extras["time_outs"].cpu().numpy().astype(bool)
             ending = np.nonzero(~ended & done & ~time_out)[0]
             if ending.size:  # base, left and right thigh: the step's sensor, which a reset leaves as it was
@@ -302,10 +317,12 @@ def probe(args: Args) -> dict:
         "last_riser_x": level.last_riser_x,
         "landing_end_x": level.last_riser_x + level.top_length,
         "wall_height": level.wall_height,
+        "heading_stiffness": env.cfg.commands.heading_stiffness,
         "latched": rows,
         "falls": falls,
         "furthest_base_x": [float(x) for x in furthest],
         "heading_turned": [float(t) for t in turned],
+        "heading_max_abs": [float(h) for h in off_heading],
         "ended_early": [bool(e) for e in ended_early],
         "teacher": None if args.teacher is None else str(args.teacher),
         "teacher_command_frame": env.cfg.teacher_command_frame if args.teacher is not None else None,
@@ -387,6 +404,8 @@ def main(args: Args) -> None:
     )
     turned = np.quantile(report["heading_turned"], [0, 0.25, 0.5, 0.75, 1])
     print(f"heading turned over the episode [rad] (min, quartiles, max): {', '.join(f'{t:.1f}' for t in turned)}")
+    off = np.quantile(report["heading_max_abs"], [0, 0.25, 0.5, 0.75, 1])
+    print(f"largest |heading| from the stairs' +x [rad] (min, quartiles, max): {', '.join(f'{h:.2f}' for h in off)}")
     print(fall_summary(report))
 
     def vec(values):

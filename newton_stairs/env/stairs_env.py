@@ -9,6 +9,7 @@ One control step (all on the env's device, no host synchronisation; captured as 
     rewards (named weighted terms) + bookkeeping, metrics, falls, NaN check, dones   kernels/rewards, metrics, resets
     snapshot finished episodes, curricula (terrain level, command range)             kernels/episode, curriculum
     reset finished worlds: stair boxes of the new level, joint state, commands       kernels/stairs_layout, resets
+    heading-hold yaw-rate command (``commands.heading_stiffness > 0``)               kernels/commands
     observation groups (policy, critic, contact, teacher, bc_weight)                 kernels/observations
 
 The torch tensors returned (observations, rewards, dones, time-outs) are ``wp.to_torch`` views of the
@@ -468,7 +469,7 @@ class StairsEnv(VecEnv):
         """Resets the worlds in ``reset_mask`` (new stair level, state, command), then fills the observations."""
         import newton
 
-        from newton_stairs.kernels import metrics, resets, rewards, stairs_layout
+        from newton_stairs.kernels import commands, metrics, resets, rewards, stairs_layout
 
         cfg = self.cfg
         model = self.scene.model
@@ -486,6 +487,11 @@ class StairsEnv(VecEnv):
         )  # fmt: skip
         state = self.scene.state_0
         newton.eval_fk(model, state.joint_q, state.joint_qd, state)
+        c = cfg.commands
+        if c.heading_stiffness > 0:  # every world, reset or not: the heading error of the pose just observed
+            commands.compute_heading_commands(
+                self.base_pose, self.commands, stiffness=c.heading_stiffness, max_yaw_rate=c.heading_max_yaw_rate
+            )
         rewards.reset_reward_state(
             mask=self.reset_mask, feet_air_time=self.feet_air_time, last_actions=self.last_actions,
             last_joint_qd=self.last_joint_vel, episode_sums=self.episode_sums,

@@ -145,6 +145,42 @@ def test_command_frame_reaches_the_reward_and_the_policy(frame, npref):
     np.testing.assert_allclose(env.reward_values.numpy()[:, column], track, rtol=1e-4, atol=1e-6)
 
 
+def _heading(env) -> np.ndarray:
+    x, y, z, w = env.base_pose.numpy()[:, 3:].T.astype(np.float64)
+    return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+@pytest.mark.parametrize("frame", ["world", "base"])
+def test_heading_hold_turns_the_yaw_rate_command_back_to_the_stairs(frame, npref):
+    """commands.heading_stiffness 2 1/s, limit 0.5 rad/s: at reset the command comes from the spawn yaw
+    (spawn_yaw_noise 0.3 rad); after a step with the bases yawed +0.1 and -0.6 rad it is -0.2 and +0.5
+    (clipped), it is what the policy sees, and the yaw tracking reward of the next step compares it."""
+    commands = CommandCfg(frame=frame, heading_stiffness=2.0, heading_max_yaw_rate=0.5)
+    env = make(num_envs=2, commands=commands, spawn_yaw_noise=0.3)
+    env.reset(seed=3)
+    spawn = _heading(env)
+    assert np.abs(spawn).max() > 0.05
+    np.testing.assert_allclose(env.commands.numpy()[:, 2], np.clip(-2.0 * spawn, -0.5, 0.5), atol=1e-5)
+    q = world_view(env, env.scene.state_0.joint_q)
+    for world, yaw in enumerate((0.1, -0.6)):
+        q[world, 3:7] = torch.tensor([0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2)])
+    env.step(torch.zeros(2, env.num_actions))
+    heading = _heading(env)
+    np.testing.assert_allclose(heading, [0.1, -0.6], atol=0.05)  # one 20 ms step barely turns them
+    want = np.clip(-2.0 * heading, -0.5, 0.5)
+    np.testing.assert_allclose(env.commands.numpy()[:, 2], want, atol=1e-5)
+    np.testing.assert_allclose(env.commands.numpy()[:, 2], [-0.2, 0.5], atol=0.1)
+    name = "commands_b" if frame == "world" else "commands"  # the yaw rate reads the same in either
+    seen = env.obs["policy"][:, env.layouts["policy"].slice(name)].numpy()
+    scale = next(term.scale for term in env.layouts["policy"].terms if term.name == name)
+    np.testing.assert_allclose(seen[:, 2], want * scale, atol=1e-5)
+    env.step(torch.zeros(2, env.num_actions))
+    yaw_rate = npref.rotate_inv(env.base_pose.numpy()[:, 3:], env.base_vel.numpy()[:, 3:])[:, 2]
+    column = env.reward_terms.index("track_ang_vel_z_exp")
+    track = np.exp(-((want - yaw_rate) ** 2) / env.cfg.rewards.sigma)
+    np.testing.assert_allclose(env.reward_values.numpy()[:, column], track, rtol=1e-3, atol=1e-5)
+
+
 def test_terrain_curriculum_moves_levels_up_and_down():
     env = make(num_envs=2, terrain=TerrainCfg(init_level_max=3), episode_length_s=0.2)
     env.reset(levels=[3, 3])

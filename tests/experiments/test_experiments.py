@@ -183,18 +183,22 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
 
 
 def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys):
-    """--command-frame base trains and probes in the base frame; the other frame measures again (its probes
-    observe the command differently), while the finished training stays."""
+    """--command-frame base --heading-stiffness 0.5 trains and probes in the base frame with the heading hold;
+    the other frame without it measures again (its probes observe the command differently), while the
+    finished training stays; the results of a sweep without the heading hold carry no heading key."""
     argv = ["reproduce", "prior-knowledge", "--root", str(tmp_path), "--px", "0.75", *SWEEP_FAST, *TINY]
-    assert main([*argv, "--command-frame", "base"]) == 0
+    assert main([*argv, "--command-frame", "base", "--heading-stiffness", "0.5"]) == 0
     run = json.loads((tmp_path / "px0.75" / "config.json").read_text())
     assert run["env"]["commands"]["frame"] == "base"
-    assert json.loads((tmp_path / "report" / "px0.75.json").read_text())["command_frame"] == "base"
+    assert run["env"]["commands"]["heading_stiffness"] == 0.5
+    measured = json.loads((tmp_path / "report" / "px0.75.json").read_text())
+    assert (measured["command_frame"], measured["heading_stiffness"]) == ("base", 0.5)
     capsys.readouterr()
     assert main([*argv, "--command-frame", "world"]) == 0
     statuses = _statuses(capsys.readouterr().out)
     assert statuses == {"train/px0.75": "skipped", "measure/px0.75": "ran", "cot/px0.75": "ran", "trace/px0.75": "ran"}
-    assert json.loads((tmp_path / "report" / "px0.75.json").read_text())["command_frame"] == "world"
+    measured = json.loads((tmp_path / "report" / "px0.75.json").read_text())
+    assert measured["command_frame"] == "world" and "heading_stiffness" not in measured
 
 
 def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
@@ -221,6 +225,7 @@ def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
         (["reproduce", "contact-guided", "--teacher-iterations", "0"], "--teacher-iterations"),
         (["reproduce", "contact-guided", "--jobs", "0"], "--jobs"),
         (["sweep", "perception", "--jobs", "0"], "--jobs"),
+        (["reproduce", "prior-knowledge", "--heading-stiffness", "-1"], "--heading-stiffness"),
     ],
 )
 def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):

@@ -20,6 +20,7 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
     assert report["worlds"] == 2 and report["control_steps"] == 3 and report["riser_height"] == 0.05
     assert report["top_height"] == pytest.approx(5 * 0.05) and report["stair_half_width"] == pytest.approx(0.75)
     assert report["wall_height"] == pytest.approx(0.5)  # the task's side walls
+    assert report["heading_stiffness"] == 0.0  # the run's: trained without the heading hold
     # three steps from the spawn, 1.5 m before the first riser: nobody is on the landing yet
     assert report["latched"] == []
     # how far each base got in those three steps: near the spawn (x = 0), nobody ended early
@@ -108,11 +109,12 @@ def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, ca
     tool = load_tool("climb_probe")
     out = tmp_path / "probe.json"
     args = tool.Args(checkpoint=checkpoint, riser_height=0.05, worlds=2, max_steps=50, approach_length=3.0, json=out)
-    tool.main(dataclasses.replace(args, wall_height=0.0))
+    tool.main(dataclasses.replace(args, top_length=4.0, wall_height=0.0, heading_stiffness=0.5))
     report = json.loads(out.read_text())
     assert report["wall_height"] == 0.0  # the task's 0.5 m walls removed
-    # the stairs moved: first riser at 3 m, the last 4 treads of 0.5 m on, the 2 m landing after it
-    assert report["first_riser_x"] == pytest.approx(3.0) and report["landing_end_x"] == pytest.approx(7.0)
+    assert report["heading_stiffness"] == 0.5  # the run trained without the heading hold
+    # the stairs moved: first riser at 3 m, the last 4 treads of 0.5 m on, the 4 m landing after it
+    assert report["first_riser_x"] == pytest.approx(3.0) and report["landing_end_x"] == pytest.approx(9.0)
     assert report["ended_early"] == [True, True] and [f["world"] for f in report["falls"]] == [0, 1]
     for fall in report["falls"]:
         assert 1 <= fall["step"] < 50
@@ -178,6 +180,8 @@ def test_action_offset_adds_its_value_to_each_action(load_tool):
         (["--checkpoint", str(SHIPPED), "--approach-length", "0"], "--approach-length"),
         (["--checkpoint", str(SHIPPED), "--approach-length", "1.53"], "--approach-length"),
         (["--checkpoint", str(SHIPPED), "--wall-height", "-0.1"], "--wall-height"),
+        (["--checkpoint", str(SHIPPED), "--top-length", "0"], "--top-length"),
+        (["--checkpoint", str(SHIPPED), "--heading-stiffness", "-1"], "--heading-stiffness"),
         (["--checkpoint", str(SHIPPED), "--sample-actions"], "--sample-actions"),
         (["--checkpoint", str(SHIPPED), "--sample-only", "6"], "--sample-only"),
         (["--checkpoint", str(SHIPPED), "--action-offset", "0", "nan"], "--action-offset"),
