@@ -252,6 +252,7 @@ def eval_cmd(
     episode_length_s: float | None = DEFAULT_EVAL.episode_length_s,
     max_envs: int = DEFAULT_EVAL.max_envs,
     wall_height: float | None = DEFAULT_EVAL.wall_height,
+    top_length: float | None = DEFAULT_EVAL.top_length,
     sample_actions: bool = DEFAULT_EVAL.sample_actions,
     gate_trace_height: float | None = None,
 ) -> int:
@@ -276,6 +277,8 @@ def eval_cmd(
         episode_length_s: Episode length [s]; default: the task's.
         max_envs: Parallel worlds at most.
         wall_height: Side walls above the landing [m]; default: the task's (0.5); 0 opens the sides.
+        top_length: Top landing depth [m]; default: long enough to walk on at the fastest command until the
+            episode ends; 2.0: the landing of evaluations before it, which ended in a drop.
         sample_actions: Sample each action from the policy's Gaussian (its learned std, as in training) instead
             of acting with its mean; rsl-rl checkpoints only (a TorchScript export holds only the mean).
         gate_trace_height: Riser height [m] of one more episode per policy, recorded per control step: wheel
@@ -308,6 +311,7 @@ def eval_cmd(
         episode_length_s=episode_length_s,
         max_envs=max_envs,
         wall_height=wall_height,
+        top_length=top_length,
         sample_actions=sample_actions,
     )
     names = policy_name or (None,) * len(checkpoint)

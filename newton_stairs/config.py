@@ -6,6 +6,7 @@ validates and raises ``ValueError`` naming the field, never rewrites a value.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -135,7 +136,8 @@ class TerrainCfg:
     approach_length: float = 1.5
     """Flat ground from the spawn point to the first riser [m] (a multiple of cell_size)."""
     top_length: float = 2.0
-    """Top landing depth [m]."""
+    """Top landing depth [m]. Past it the ground drops back to 0, a cliff a robot that keeps walking falls off:
+    the presets and the evaluation make it long enough for a whole episode (``landing_for_episode``)."""
     descent: bool = False
     """Steps down after the landing."""
     width: float = 1.5
@@ -188,6 +190,17 @@ class TerrainCfg:
     @property
     def level_count(self) -> int:
         return len(self.riser_heights) if self.riser_heights else self.num_levels
+
+
+def landing_for_episode(terrain: TerrainCfg, top_speed: float, seconds: float, margin: float = 1.0) -> float:
+    """Top landing depth [m] on which a robot that walks at ``top_speed`` [m/s] from the spawn for a whole
+    episode of ``seconds`` is still on the landing at its end: the distance covered less the last riser's x
+    (with the shortest tread), plus ``margin`` [m]; a whole number of height-grid cells, at least
+    ``terrain.top_length``. The success rule asks for no fall for the rest of the episode after the climb
+    (contact-guided seed), which a landing that ends in a drop would make a speed limit."""
+    last_riser = terrain.approach_length + (terrain.num_steps - 1) * min(terrain.tread_range)
+    cells = math.ceil((max(top_speed, 0.0) * seconds - last_riser + margin) / terrain.cell_size - 1e-9)
+    return max(terrain.top_length, round(cells * terrain.cell_size, 6))
 
 
 @dataclass(frozen=True)
@@ -462,26 +475,37 @@ class EnvCfg:
         return math.ceil(self.episode_length_s / self.sim.control_dt)
 
 
+def _with_long_landing(cfg: EnvCfg) -> EnvCfg:
+    """``cfg`` with a top landing long enough for an episode at its fastest forward command (the command
+    curriculum's limit when it widens), so no training episode ends off the landing's far edge."""
+    c = cfg.commands
+    top_speed = c.lin_vel_x_limit[1] if c.curriculum else c.lin_vel_x_range[1]
+    top = landing_for_episode(cfg.terrain, top_speed, cfg.episode_length_s)
+    return dataclasses.replace(cfg, terrain=dataclasses.replace(cfg.terrain, top_length=top))
+
+
 def wheeled_stairs() -> EnvCfg:
     """The contact-guided seed's student task: 8 actions (6 legs + 2 wheels), minimal reward, no terrain sensor."""
-    return EnvCfg(task="wheeled-stairs", robot=RobotCfg("wheeled_biped"))
+    return _with_long_landing(EnvCfg(task="wheeled-stairs", robot=RobotCfg("wheeled_biped")))
 
 
 def wheeled_stairs_teacher() -> EnvCfg:
     """The contact-guided seed's teacher task: wheels held, 6 leg actions."""
-    return EnvCfg(task="wheeled-stairs-teacher", robot=RobotCfg("wheeled_biped"), hold_wheels=True)
+    return _with_long_landing(EnvCfg(task="wheeled-stairs-teacher", robot=RobotCfg("wheeled_biped"), hold_wheels=True))
 
 
 def biped_stairs(height_scan_px: float = 0.75) -> EnvCfg:
     """The prior-knowledge seed's task: 10 leg actions, eqs. 1-8, height scan P_x x P_y, command curriculum."""
-    return EnvCfg(
-        task="biped-stairs",
-        robot=RobotCfg("biped"),
-        terrain=TerrainCfg(riser_range=(0.05, 0.30)),
-        commands=CommandCfg(lin_vel_x_range=(-0.5, 0.5), curriculum=True),
-        rewards=RewardCfg(preset="prior_knowledge", weights=PRIOR_KNOWLEDGE_WEIGHTS),
-        obs=ObsCfg(height_scan_px=height_scan_px),
-        spawn_yaw_noise=0.0,
+    return _with_long_landing(
+        EnvCfg(
+            task="biped-stairs",
+            robot=RobotCfg("biped"),
+            terrain=TerrainCfg(riser_range=(0.05, 0.30)),
+            commands=CommandCfg(lin_vel_x_range=(-0.5, 0.5), curriculum=True),
+            rewards=RewardCfg(preset="prior_knowledge", weights=PRIOR_KNOWLEDGE_WEIGHTS),
+            obs=ObsCfg(height_scan_px=height_scan_px),
+            spawn_yaw_noise=0.0,
+        )
     )
 
 

@@ -44,7 +44,15 @@ from pathlib import Path
 
 import numpy as np
 
-from newton_stairs.config import RISER_HEIGHT_RANGE, TREAD_DEPTH_RANGE, EnvCfg, check, check_length
+from newton_stairs.config import (
+    RISER_HEIGHT_RANGE,
+    TREAD_DEPTH_RANGE,
+    EnvCfg,
+    TerrainCfg,
+    check,
+    check_length,
+    landing_for_episode,
+)
 
 # =================================================================================================
 # statistics
@@ -228,6 +236,10 @@ class EvalCfg:
     wall_height: float | None = None
     """Side walls above the landing [m]; None keeps the task's (0.5 m; a run trained before the walls existed
     is rebuilt with them too), 0 opens the sides as before ``1f7c948``."""
+    top_length: float | None = None
+    """Top landing depth [m]; None: long enough that a robot walking at the fastest forward command is still on
+    it when the episode ends (``config.landing_for_episode``), so "no fall for the rest of the episode" is not
+    a speed limit; 2.0 gives the landing of evaluations before ``landing_for_episode``, which ended in a drop."""
     sample_actions: bool = False
     """Sample every action from the policy's Gaussian (its learned std, as in training; torch seeded with
     ``seed``) instead of acting with its mean, the default and how a deployed policy acts. Needs rsl-rl
@@ -253,6 +265,11 @@ class EvalCfg:
             self.wall_height is None or self.wall_height >= 0,
             "wall_height",
             f"must be >= 0 (0: no walls), got {self.wall_height}",
+        )
+        check(
+            self.top_length is None or self.top_length > 0,
+            "top_length",
+            f"must be > 0 m, got {self.top_length}",
         )
         check(
             self.max_envs >= len(self.riser_heights),
@@ -289,11 +306,17 @@ def eval_env_cfg(task_cfg: EnvCfg, cfg: EvalCfg) -> EnvCfg:
         init_level_max=0,
         wall_height=t.wall_height if cfg.wall_height is None else cfg.wall_height,
     )
+    seconds = task_cfg.episode_length_s if cfg.episode_length_s is None else cfg.episode_length_s
+    if cfg.top_length is not None:
+        top = cfg.top_length
+    else:  # from the evaluated layout alone: a run trained on a shorter landing is measured on the long one too
+        top = landing_for_episode(dataclasses.replace(terrain, top_length=TerrainCfg.top_length), speed[1], seconds)
+    terrain = dataclasses.replace(terrain, top_length=top)
     return dataclasses.replace(
         task_cfg,
         num_envs=cfg.num_envs,
         seed=cfg.seed,
-        episode_length_s=task_cfg.episode_length_s if cfg.episode_length_s is None else cfg.episode_length_s,
+        episode_length_s=seconds,
         terrain=terrain,
         commands=dataclasses.replace(c, lin_vel_x_range=speed, curriculum=False),
     )
@@ -746,6 +769,7 @@ def evaluate_policies(
             "tread_depth": cfg.tread_depth,
             "seed": cfg.seed,
             "wall_height": env_cfg.terrain.wall_height,
+            "top_length": env_cfg.terrain.top_length,
             "actions": "sampled" if cfg.sample_actions else "mean",
         }
         results.append(
@@ -1148,6 +1172,8 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
     actions = s.get("actions", "mean").replace("None", "mean").replace("mean", "each policy's mean")
     actions = actions.replace("sampled", "sampled from each policy's Gaussian, as in training")
     walls = "" if "wall_height" not in s else f", side walls {s['wall_height']} m above the landing (0: none)"
+    # reports written before the setting existed had a 2 m landing that ended in a drop
+    walls += f", a {s.get('top_length', '2.0')} m top landing"
     lines = [
         "# Stair evaluation",
         "",

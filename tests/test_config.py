@@ -1,5 +1,6 @@
 """Configuration dataclasses validate their fields and name them in the error."""
 
+import dataclasses
 import subprocess
 import sys
 
@@ -13,7 +14,11 @@ from newton_stairs.config import (
     RobotCfg,
     SimCfg,
     TerrainCfg,
+    biped_stairs,
     check_length,
+    landing_for_episode,
+    wheeled_stairs,
+    wheeled_stairs_teacher,
 )
 
 
@@ -97,6 +102,24 @@ def test_terrain_ranges_use_the_shared_bounds():
         with pytest.raises(ConfigError) as err:
             TerrainCfg(**kwargs)
         assert err.value.field == field
+
+
+def test_landing_for_episode_covers_the_rest_of_the_episode():
+    """Spawn to the last riser at the shortest tread: 1.5 + 4 x 0.30 = 2.7 m. At 1 m/s for 20 s: 20 - 2.7 + 1 m
+    margin = 18.3 m; at 0.333 m/s: 6.66 - 2.7 + 1 = 4.96 -> 5.0 (whole 0.05 m cells); standing still or
+    backwards: the configured 2 m."""
+    terrain = TerrainCfg()
+    assert landing_for_episode(terrain, 1.0, 20.0) == pytest.approx(18.3)
+    assert landing_for_episode(terrain, 0.333, 20.0) == pytest.approx(5.0)
+    assert landing_for_episode(terrain, 0.0, 20.0) == landing_for_episode(terrain, -1.0, 20.0) == 2.0
+    assert landing_for_episode(TerrainCfg(num_steps=1), 1.0, 20.0, margin=0.0) == pytest.approx(18.5)
+    # the presets' training landings: their fastest command (the biped's curriculum limit, 1.5 m/s) stays on it
+    for preset, speed in ((wheeled_stairs, 1.0), (wheeled_stairs_teacher, 1.0), (biped_stairs, 1.5)):
+        cfg = preset()
+        base = dataclasses.replace(cfg.terrain, top_length=2.0)
+        assert cfg.terrain.top_length == pytest.approx(landing_for_episode(base, speed, cfg.episode_length_s))
+        last_riser = cfg.terrain.approach_length + (cfg.terrain.num_steps - 1) * min(cfg.terrain.tread_range)
+        assert last_riser + cfg.terrain.top_length >= speed * cfg.episode_length_s + 1.0 - 1e-6
 
 
 def test_robot_cfg_resolves_committed_assets():

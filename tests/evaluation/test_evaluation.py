@@ -132,7 +132,8 @@ def test_method_labels_group_only_runs_that_differ_in_their_seed():
         "ppo (iteration=100, algo_cfg.entropy_coef=0.001)",
         "ppo (iteration=600, algo_cfg.entropy_coef=0.005)",
     ]
-    walls = dataclasses.replace(wheeled_stairs(), terrain=TerrainCfg(wall_height=0.0))
+    task = wheeled_stairs()
+    walls = dataclasses.replace(task, terrain=dataclasses.replace(task.terrain, wall_height=0.0))
     env = [_spec("a"), dataclasses.replace(_spec("b"), task_cfg=walls)]
     assert method_labels(env) == ["ppo (env.terrain.wall_height=0.5)", "ppo (env.terrain.wall_height=0.0)"]
     # more settings than shown: "+N more", and labels that would coincide get "#k"
@@ -268,6 +269,32 @@ def test_eval_terrain_keeps_the_tasks_walls_unless_told():
     opened = eval_env_cfg(task, EvalCfg(riser_heights=(0.05,), wall_height=0.0))
     assert "wall_0" in StairTerrain(kept.terrain).box_names
     assert "wall_0" not in StairTerrain(opened.terrain).box_names
+
+
+@pytest.mark.parametrize("num_steps", [None, 1])
+def test_eval_landing_lasts_the_episode_at_the_fastest_command(num_steps):
+    """Default: where a robot that walks at the fastest command from the spawn is when the episode ends (1 m/s
+    x 20 s = 20 m for the wheeled task, 0.5 m/s x 20 s = 10 m for the biped) is still on the top landing, also
+    for a run trained on a 2 m landing; --top-length 2 gives the old landing, where that point is past its end,
+    on the ground 0.25 m / 0.05 m (one riser: 0.05 m) below the landing."""
+    from newton_stairs.config import biped_stairs
+    from newton_stairs.evaluation import eval_env_cfg
+    from newton_stairs.terrain import StairTerrain
+
+    for task in (wheeled_stairs(), biped_stairs()):
+        short = dataclasses.replace(task, terrain=dataclasses.replace(task.terrain, top_length=2.0))
+        heights = EvalCfg(riser_heights=(0.05, 0.15), num_steps=num_steps)
+        for trained in (task, short):
+            cfg = eval_env_cfg(trained, heights)
+            terrain = StairTerrain(cfg.terrain)
+            end = cfg.commands.lin_vel_x_range[1] * cfg.episode_length_s
+            for level, params in enumerate(terrain.levels):
+                assert terrain.height_at(level, end) == pytest.approx(params.top_height)
+                assert terrain.height_at(level, end + 0.9) == pytest.approx(params.top_height)  # the 1 m margin
+        old = StairTerrain(eval_env_cfg(task, dataclasses.replace(heights, top_length=2.0)).terrain)
+        assert old.levels[0].top_height > 0 and old.height_at(0, end) == 0.0
+    with pytest.raises(ConfigError, match="top_length must be > 0 m, got 0.0"):
+        EvalCfg(top_length=0.0)
 
 
 def test_bisection_finds_a_sharp_threshold_within_tolerance():
