@@ -47,7 +47,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
-from newton_stairs.config import REPO_ROOT, RISER_HEIGHT_RANGE, AlgoCfg, EnvCfg, biped_stairs, check, check_length
+from newton_stairs.config import (
+    REPO_ROOT,
+    RISER_HEIGHT_RANGE,
+    TASKS,
+    AlgoCfg,
+    EnvCfg,
+    biped_stairs,
+    check,
+    check_length,
+)
 from newton_stairs.evaluation import EvalCfg
 from newton_stairs.runner import TrainCfg, latest_checkpoint
 
@@ -363,10 +372,14 @@ def _student_cfg(fields: dict, teacher: Path) -> TrainCfg:
 def _eval_finished(report: Path, checkpoints: Sequence[Path], cfg: EvalCfg) -> bool:
     if not report.is_file():
         return False
+    from newton_stairs.evaluation import eval_env_cfg
+
     results = json.loads(report.read_text())["results"]
     same_settings = all(
         [h["riser_height"] for h in r["heights"]] == list(cfg.riser_heights)
         and r["settings"].get("episodes_per_height") == cfg.episodes
+        # the top landing the evaluation builds now (a report of the 2 m landing with its drop is stale)
+        and r["settings"].get("top_length") == eval_env_cfg(TASKS[r["task"]](), cfg).terrain.top_length
         for r in results
     )
     return same_settings and [r["checkpoint"] for r in results] == [str(p) for p in checkpoints]
@@ -492,6 +505,7 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
     (sweep.json, sweep.png, trace.png). Returns the exit code (0, or 3 when the budget deferred stages)."""
     from newton_stairs.evaluation import (
         PolicySpec,
+        eval_env_cfg,
         evaluate_policies,
         max_step_height,
         plot_trace,
@@ -572,8 +586,13 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         def trace(spec=spec):
             return record_trace(spec, cfg.trace_height, cfg.trace_seconds, e.seed, device)
 
-        measured = cached_stage(f"measure/{name}", report / f"{name}.json", common | search, measure, budget, progress)
-        cot_key = common | {"cot_heights": cfg.cot_heights}
+        # the top landing each measurement builds: a result of the 2 m landing, which ended in a drop, is stale
+        single = {"top_length": eval_env_cfg(task_cfg, dataclasses.replace(e, num_steps=1)).terrain.top_length}
+        measured = cached_stage(
+            f"measure/{name}", report / f"{name}.json", common | search | single, measure, budget, progress
+        )
+        stairs_top = eval_env_cfg(task_cfg, dataclasses.replace(e, riser_heights=tuple(cfg.cot_heights)))
+        cot_key = common | {"cot_heights": cfg.cot_heights, "top_length": stairs_top.terrain.top_length}
         costs = cached_stage(f"cot/{name}", report / f"{name}_cot.json", cot_key, cot, budget, progress)
         trace_key = {"px": px, "checkpoint": str(checkpoint), "trace_height": cfg.trace_height}
         trace_key["command_frame"] = cfg.command_frame

@@ -69,6 +69,28 @@ def test_second_invocation_skips_every_stage(reproduced):
     assert (root / "eval" / "eval.json").stat().st_mtime_ns == eval_mtime
 
 
+def test_an_evaluation_of_the_old_landing_is_not_finished(reproduced, tmp_path):
+    """eval.json records the top landing it ran on; a report without it (before landing_for_episode, the 2 m
+    landing that ended in a drop) or of another landing is measured again. (The 0.2 s episodes here need no
+    more than the 2 m landing, so 5 m is the other one.)"""
+    from newton_stairs.evaluation import EvalCfg
+    from newton_stairs.experiments import _eval_finished
+
+    root, *_ = reproduced
+    report = json.loads((root / "eval" / "eval.json").read_text())
+    checkpoints = [r["checkpoint"] for r in report["results"]]
+    cfg = EvalCfg(riser_heights=(0.05, 0.1), episodes=2, episode_length_s=0.2)
+    assert _eval_finished(root / "eval" / "eval.json", checkpoints, cfg)
+    for top in (None, 5.0):
+        for r in report["results"]:
+            r["settings"].pop("top_length", None)
+            if top is not None:
+                r["settings"]["top_length"] = top
+        stale = tmp_path / f"eval_{top}.json"
+        stale.write_text(json.dumps(report))
+        assert not _eval_finished(stale, checkpoints, cfg)
+
+
 def test_more_iterations_resume_a_finished_run(reproduced, tmp_path):
     from newton_stairs.experiments import Budget, checkpoint_iteration, train_stage
     from newton_stairs.runner import TrainCfg, latest_checkpoint, load_run_config
@@ -193,6 +215,9 @@ def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys):
     assert run["env"]["commands"]["heading_stiffness"] == 0.5
     measured = json.loads((tmp_path / "report" / "px0.75.json").read_text())
     assert (measured["command_frame"], measured["heading_stiffness"]) == ("base", 0.5)
+    # keyed by the top landing it ran on (0.2 s episodes: the 2 m minimum), so one of the old landing is stale
+    cot = json.loads((tmp_path / "report" / "px0.75_cot.json").read_text())
+    assert measured["top_length"] == cot["top_length"] == 2.0
     capsys.readouterr()
     assert main([*argv, "--command-frame", "world"]) == 0
     statuses = _statuses(capsys.readouterr().out)
