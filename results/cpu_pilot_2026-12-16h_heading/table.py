@@ -16,6 +16,8 @@ ROWS = [  # probe folder, what it is
     ("k1.0_it2398", "CPU heading hold 1.0, it. 2398"),
     ("gpu_it1999_px0", "GPU blind biped (P_x 0), it. 1999"),
     ("gpu_it1999_px0_eval-k0.5", "the same, heading hold 0.5 only in the probe"),
+    ("px0_k0.5_it2398", "CPU blind biped, heading hold 0.5, it. 2398"),
+    ("k0.5_long_model_2797", "CPU scan biped, heading hold 0.5, long landing, it. 2797"),
 ]
 print(
     "| biped | probe | climb latched | ended early | falls: before riser / stairs+landing / past it "
