@@ -12,16 +12,17 @@ still from one that stalls at the first riser, how much its heading turned in al
 circles turns many radians) and how far it got from the stairs' heading (+x). For each episode that ended early,
 where it fell: its base (x from the first riser, y, z, tilt from upright) at the control step before the end, and
 the base and thigh contact forces of the ending step. ``--approach-length 12`` puts the stairs out of reach, to
-tell falls on the stairs from falls on the flat; ``--top-length 10`` lengthens the top landing, to tell falls off
-its far edge from the others; ``--wall-height 0`` removes the side walls; ``--heading-stiffness 0.5`` turns on
-the heading hold of the yaw-rate command. ``--sample-actions --sample-only 6 7`` samples only the wheel actions
-(the others act with the mean), to tell which action noise a policy relies on; ``--action-offset 0 0 0 0 0 0 0.5
-0.5`` adds a constant to every action taken (here the wheels'). Also, over the control steps of every world's
-episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up, gate_down]`` in two zones of base x:
-on the flat, more than 0.8 m before the first riser, and at the first riser (0.25 m before it to 0.05 m past
-it), to tell a robot that pushes against the riser from one that stands at it; ``--teacher`` adds a teacher's leg
-actions on the same states and L_bc against them. Prints one line per latch, the counts, the furthest-x
-quantiles, the heading, where the falls were and the zones; ``--json`` writes them. Exit 2 on bad input.
+tell falls on the stairs from falls on the flat; ``--top-length 2`` shortens the top landing to the old one,
+whose far edge is within reach, to tell falls off it from the others; ``--wall-height 0`` removes the side walls;
+``--heading-stiffness 0.5`` turns on the heading hold of the yaw-rate command. ``--sample-actions --sample-only 6
+7`` samples only the wheel actions (the others act with the mean), to tell which action noise a policy relies on;
+``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the
+control steps of every world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up,
+gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first riser
+(0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that stands at it;
+``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints one line per latch,
+the counts, the furthest-x quantiles, the heading, where the falls were and the zones; ``--json`` writes them.
+Exit 2 on bad input.
 """
 
 from __future__ import annotations
@@ -52,8 +53,8 @@ class Args:
     """Flat ground before the first riser [m]; default the task's. A long one (e.g. 12) makes the episode a
     walk on the flat, to tell falls the stairs cause from falls of the gait itself."""
     top_length: float | None = None
-    """Top landing depth [m]; default the task's. A long one (e.g. 10) keeps a robot that climbed on the landing
-    for the rest of the episode, to tell falls off the landing's far edge from the others."""
+    """Top landing depth [m]; default the evaluation's, long enough for the rest of the episode. A short one (e.g.
+    2, the landing before ``landing_for_episode``) ends in a drop within reach, to tell falls off it from others."""
     wall_height: float | None = None
     """Side walls this much above the top landing [m]; default the task's; 0: none, to tell falls the walls
     cause (a thigh on a wall, or the height scan reading a wall as a step) from the others."""

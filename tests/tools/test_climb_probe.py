@@ -113,6 +113,8 @@ def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, ca
     report = json.loads(out.read_text())
     assert report["wall_height"] == 0.0  # the task's 0.5 m walls removed
     assert report["heading_stiffness"] == 0.5  # the run trained without the heading hold
+    # largest |heading| from +x per episode: the spawn faces +x, a tip-over turns it little
+    assert len(report["heading_max_abs"]) == 2 and all(0 <= h <= math.pi for h in report["heading_max_abs"])
     # the stairs moved: first riser at 3 m, the last 4 treads of 0.5 m on, the 4 m landing after it
     assert report["first_riser_x"] == pytest.approx(3.0) and report["landing_end_x"] == pytest.approx(9.0)
     assert report["ended_early"] == [True, True] and [f["world"] for f in report["falls"]] == [0, 1]
