@@ -525,6 +525,9 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         search = {"search": "bisect", "low": cfg.low, "high": cfg.high, "tolerance": cfg.tolerance}
         search["threshold"] = cfg.threshold
 
+    one_step = dataclasses.replace(e, riser_heights=cfg.grid, num_steps=1)  # the grid search's probes
+    stairs = dataclasses.replace(e, riser_heights=tuple(cfg.cot_heights))  # the cost of transport's
+
     def task(px: float) -> EnvCfg:  # the biped of one P_x, in training and in its probes
         preset = biped_stairs(height_scan_px=px)
         commands = dataclasses.replace(
@@ -573,26 +576,27 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
                     single_step_success(spec, e, device), cfg.low, cfg.high, cfg.tolerance, cfg.threshold
                 )
                 return {"max_step_height": found.height, "probes": [list(p) for p in found.probes]}
-            one_step = dataclasses.replace(e, riser_heights=cfg.grid, num_steps=1)
             result = evaluate_policies([spec], one_step, device)[0]
             probes = [(h.riser_height, h.success_rate) for h in result.heights]
             return {"max_step_height": grid_step_height(probes, cfg.threshold), "probes": [list(p) for p in probes]}
 
         def cot(spec=spec):
-            stairs = dataclasses.replace(e, riser_heights=tuple(cfg.cot_heights))
             result = evaluate_policies([spec], stairs, device)[0]
             return {"cot": [dataclasses.asdict(h) | {"interval": list(h.interval)} for h in result.heights]}
 
         def trace(spec=spec):
             return record_trace(spec, cfg.trace_height, cfg.trace_seconds, e.seed, device)
 
-        # the top landing each measurement builds: a result of the 2 m landing, which ended in a drop, is stale
-        single = {"top_length": eval_env_cfg(task_cfg, dataclasses.replace(e, num_steps=1)).terrain.top_length}
+        # the top landing each measurement builds (a bisection's single steps have the grid's): a result of the
+        # 2 m landing, which ended in a drop, is stale
+        single = {"top_length": eval_env_cfg(task_cfg, one_step).terrain.top_length}
         measured = cached_stage(
             f"measure/{name}", report / f"{name}.json", common | search | single, measure, budget, progress
         )
-        stairs_top = eval_env_cfg(task_cfg, dataclasses.replace(e, riser_heights=tuple(cfg.cot_heights)))
-        cot_key = common | {"cot_heights": cfg.cot_heights, "top_length": stairs_top.terrain.top_length}
+        cot_key = common | {
+            "cot_heights": cfg.cot_heights,
+            "top_length": eval_env_cfg(task_cfg, stairs).terrain.top_length,
+        }
         costs = cached_stage(f"cot/{name}", report / f"{name}_cot.json", cot_key, cot, budget, progress)
         trace_key = {"px": px, "checkpoint": str(checkpoint), "trace_height": cfg.trace_height}
         trace_key["command_frame"] = cfg.command_frame

@@ -181,6 +181,19 @@ def _offset(policy, offset: tuple[float, ...], num_actions: int):
     return act
 
 
+def _overridden(env_cfg, section: str, values: dict):
+    """``env_cfg`` with the non-None ``values`` set in its ``section`` (e.g. "terrain"); the section's own checks
+    (e.g. whole grid cells) raise named as this tool's flags."""
+    values = {name: value for name, value in values.items() if value is not None}
+    if not values:
+        return env_cfg
+    try:
+        part = dataclasses.replace(getattr(env_cfg, section), **values)
+    except ConfigError as err:
+        raise ConfigError(err.field.removeprefix(f"{section}."), err.message) from None
+    return dataclasses.replace(env_cfg, **{section: part})
+
+
 def probe(args: Args) -> dict:
     import numpy as np
     import torch
@@ -192,21 +205,9 @@ def probe(args: Args) -> dict:
     spec = checkpoint_spec(args.checkpoint)
     cfg = EvalCfg(riser_heights=(args.riser_height,), episodes=args.worlds, num_steps=args.num_steps)
     env_cfg = dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds)
-    overrides = {"approach_length": args.approach_length, "top_length": args.top_length}
-    overrides["wall_height"] = args.wall_height
-    overrides = {name: value for name, value in overrides.items() if value is not None}
-    if overrides:
-        try:
-            terrain = dataclasses.replace(env_cfg.terrain, **overrides)
-        except ConfigError as err:  # TerrainCfg's checks (e.g. whole grid cells), named as this tool's flags
-            raise ConfigError(err.field.removeprefix("terrain."), err.message) from None
-        env_cfg = dataclasses.replace(env_cfg, terrain=terrain)
-    if args.heading_stiffness is not None:
-        try:
-            commands = dataclasses.replace(env_cfg.commands, heading_stiffness=args.heading_stiffness)
-        except ConfigError as err:  # CommandCfg's checks, named as this tool's flag
-            raise ConfigError(err.field.removeprefix("commands."), err.message) from None
-        env_cfg = dataclasses.replace(env_cfg, commands=commands)
+    terrain = {"approach_length": args.approach_length, "top_length": args.top_length, "wall_height": args.wall_height}
+    env_cfg = _overridden(env_cfg, "terrain", terrain)
+    env_cfg = _overridden(env_cfg, "commands", {"heading_stiffness": args.heading_stiffness})
     if args.teacher is not None:
         from newton_stairs.runner import teacher_command_frame_of
 
