@@ -193,7 +193,8 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
         def save(self, path: str, infos: dict | None = None) -> None:
             saved = self.alg.save()
             saved["iter"] = self.current_learning_iteration
-            saved["infos"] = infos
+            # rsl-rl's infos carry the env's curricula, so that a resume goes on from them (train)
+            saved["infos"] = {**(infos or {}), CURRICULA_KEY: self.env.curriculum_state()}
             tmp = f"{path}.tmp"
             torch.save(saved, tmp)
             os.replace(tmp, path)  # atomic on POSIX: readers see the old file or the whole new one
@@ -262,10 +263,15 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         if OPTIMIZER_KEY not in torch.load(resume, map_location="cpu", weights_only=False):
             load_cfg = {"actor": True, "critic": True, "iteration": True, "rnd": True}
             progress(f"{resume} holds no optimizer state (a slimmed checkpoint): Adam restarts from zero moments")
-        runner.load(str(resume), load_cfg=load_cfg, map_location=device)
+        infos = runner.load(str(resume), load_cfg=load_cfg, map_location=device)
         # a checkpoint stores the index of its last finished iteration: continue with the next one
         runner.current_learning_iteration += 1
         progress(f"resumed {resume}: continuing at iteration {runner.current_learning_iteration}")
+        curricula = (infos or {}).get(CURRICULA_KEY)
+        if curricula is None:
+            progress(f"{resume} holds no curriculum state (saved before it was kept): the curricula start again")
+        else:
+            progress(f"continuing its curricula: {env.restore_curricula(curricula)}")
     if lead:  # rank 0's env config (its seed offset is 0)
         (run_dir / "config.json").write_text(json.dumps(_jsonable({"train": cfg, "env": env_cfg}), indent=2) + "\n")
     remaining = cfg.max_iterations - runner.current_learning_iteration
@@ -277,6 +283,10 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         progress(f"rank {dist.rank}/{dist.world_size}: actor parameter sum {total:.10e}")
     return run_dir
 
+
+CURRICULA_KEY = "curricula"
+"""Where a checkpoint's ``infos`` keep :meth:`StairsEnv.curriculum_state` (terrain levels, command range, random
+stream), which a resumed run restores."""
 
 OPTIMIZER_KEY = "optimizer_state_dict"
 """Where rsl-rl's OnPolicyRunner.save keeps Adam's state: two moments per weight, 2/3 of a checkpoint."""

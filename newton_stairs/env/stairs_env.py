@@ -331,6 +331,45 @@ class StairsEnv(VecEnv):
         self._reset_and_observe()
         return self.obs
 
+    def curriculum_state(self) -> dict:
+        """What a resumed run needs to go on where this one stopped, as plain lists and numbers (the runner
+        keeps it in each checkpoint's ``infos``): every world's terrain level, the command range, and how many
+        times the device random stream has advanced since the seed."""
+        return {
+            "terrain_levels": self.level.numpy().tolist(),
+            "command_range": [float(v) for v in self.command_range.numpy()],
+            "random_draws": int(self.seed.numpy()[0]) - int(self.cfg.seed),
+        }
+
+    def restore_curricula(self, state: dict) -> str:
+        """Continues the curricula of ``state`` (:meth:`curriculum_state` of the run being resumed) and resets
+        every world onto them; returns a one-line account. Only the curricula this env's config turns on are
+        restored. A saved run with another world count gives each world a level drawn from the saved ones;
+        levels past this terrain's top are clamped to it; the command range is kept inside the config's
+        initial range and its curriculum limit."""
+        cfg, parts = self.cfg, []
+        levels = None
+        saved_levels = np.asarray(state.get("terrain_levels", []), dtype=np.int64)
+        if cfg.terrain.curriculum and saved_levels.size:
+            levels, note = saved_levels, ""
+            if saved_levels.size != self.num_envs:
+                pick = np.random.default_rng(cfg.seed).integers(0, saved_levels.size, self.num_envs)
+                levels, note = saved_levels[pick], f", drawn from the saved run's {saved_levels.size} worlds"
+            levels = np.clip(levels, 0, self.num_levels - 1).astype(np.int32)
+            parts.append(f"terrain level mean {levels.mean():.2f} (top {self.num_levels - 1}){note}")
+        c = cfg.commands
+        if c.curriculum and "command_range" in state:
+            lo, hi = state["command_range"]
+            lo = min(max(lo, min(c.lin_vel_x_limit[0], c.lin_vel_x_range[0])), c.lin_vel_x_range[0])
+            hi = max(min(hi, max(c.lin_vel_x_limit[1], c.lin_vel_x_range[1])), c.lin_vel_x_range[1])
+            self.command_range.assign(np.array([lo, hi], dtype=np.float32))
+            parts.append(f"command range [{lo:.2f}, {hi:.2f}] m/s")
+        draws = int(state.get("random_draws", 0))
+        seed = (int(cfg.seed) + draws) % (2**31)  # advance_seed wraps to 0 past int32 max
+        self.reset(levels=levels, seed=seed)
+        parts.append(f"random stream {draws} draws on")
+        return ", ".join(parts)
+
     def step(self, actions):
         import warp as wp
 

@@ -37,10 +37,32 @@ def test_resume_continues_the_iteration_count(tmp_path, teacher_run, capsys):
         main(["train", "--algo", "ppo", "--run-dir", str(run), *SMALL, "--max-iterations", "4", "--save-interval", "1"])
         == 0
     )
-    assert "continuing at iteration 2" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "continuing at iteration 2" in out
+    # the checkpoint kept the env's curricula and the resume went on from them (the cpu-smoke terrain curriculum)
+    assert "continuing its curricula: terrain level mean" in out
     names = {p.name for p in run.glob("model_*.pt")}
     assert {"model_1.pt", "model_2.pt", "model_3.pt"} <= names
-    assert torch.load(run / "model_3.pt", weights_only=False)["iter"] == 3
+    saved = torch.load(run / "model_3.pt", weights_only=False)
+    assert saved["iter"] == 3
+    curricula = saved["infos"]["curricula"]
+    assert len(curricula["terrain_levels"]) == 4 and len(curricula["command_range"]) == 2
+    assert curricula["random_draws"] > 0
+
+
+def test_a_checkpoint_without_curricula_resumes_with_fresh_ones(tmp_path, teacher_run, capsys):
+    import shutil
+
+    run = tmp_path / "teacher"
+    shutil.copytree(teacher_run, run)
+    (run / "model_0.pt").unlink()
+    saved = torch.load(run / "model_1.pt", weights_only=False)
+    torch.save({**saved, "infos": None}, run / "model_1.pt")  # as every checkpoint saved before they were kept
+    capsys.readouterr()
+    assert main(["train", "--algo", "teacher", "--run-dir", str(run), *SMALL, "--max-iterations", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "holds no curriculum state" in out and "continuing at iteration 2" in out
+    assert "curricula" in torch.load(run / "model_2.pt", weights_only=False)["infos"]
 
 
 def test_slimmed_checkpoint_keeps_the_weights_and_resumes(tmp_path, teacher_run, capsys, run_tool):
@@ -54,7 +76,7 @@ def test_slimmed_checkpoint_keeps_the_weights_and_resumes(tmp_path, teacher_run,
     assert done.returncode == 0, done.stderr
     slim = torch.load(run / "model_1.pt", weights_only=False)
     assert "optimizer_state_dict" in full and "optimizer_state_dict" not in slim
-    assert slim["iter"] == full["iter"] == 1
+    assert slim["iter"] == full["iter"] == 1 and slim["infos"] == full["infos"]
     for key in ("actor_state_dict", "critic_state_dict"):
         assert slim[key].keys() == full[key].keys()
         assert all(torch.equal(slim[key][k], full[key][k]) for k in full[key])

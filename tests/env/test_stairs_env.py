@@ -227,6 +227,47 @@ def test_command_range_widens_when_tracking_is_good():
     np.testing.assert_allclose(env.command_range.numpy(), [-0.5, 0.5])
 
 
+def test_a_resumed_env_goes_on_with_the_saved_curricula():
+    commands = CommandCfg(lin_vel_x_range=(-0.5, 0.5), curriculum=True, lin_vel_x_limit=(-1.0, 1.5))
+    both_on = {"commands": commands, "terrain": TerrainCfg(init_level_max=0)}
+    saved = make(num_envs=4, **both_on)
+    saved.reset(levels=[1, 2, 3, 4])
+    saved.command_range.assign(np.array([-1.0, 1.5], dtype=np.float32))
+    for _ in range(3):
+        saved.step(torch.zeros(4, saved.num_actions))
+    state = saved.curriculum_state()
+    assert state["terrain_levels"] == [1, 2, 3, 4] and state["command_range"] == [-1.0, 1.5]
+    assert state["random_draws"] == int(saved.seed.numpy()[0]) - saved.cfg.seed > 0
+
+    fresh = make(num_envs=4, **both_on)
+    assert fresh.level.numpy().tolist() == [0, 0, 0, 0]
+    note = fresh.restore_curricula(state)
+    assert fresh.level.numpy().tolist() == [1, 2, 3, 4]
+    np.testing.assert_array_equal(fresh.last_riser_x.numpy(), saved.last_riser_x.numpy())  # their stairs, rebuilt
+    np.testing.assert_allclose(fresh.command_range.numpy(), [-1.0, 1.5])
+    # the restoring reset drew with the saved stream's next seed, and advanced it as the saved env's next would
+    assert int(fresh.seed.numpy()[0]) == int(saved.seed.numpy()[0]) + 1
+    assert fresh.episode_length_buf.tolist() == [0, 0, 0, 0]
+    assert note.startswith("terrain level mean 2.50 (top 9), command range [-1.00, 1.50] m/s, random stream")
+
+    top = fresh.num_levels - 1
+    fresh.restore_curricula({**state, "terrain_levels": [99, 99, 0, 0], "command_range": [-3.0, 3.0]})
+    assert fresh.level.numpy().tolist() == [top, top, 0, 0], "past this terrain's top: clamped to it"
+    np.testing.assert_allclose(fresh.command_range.numpy(), [-1.0, 1.5])  # inside the curriculum's limit
+    fresh.restore_curricula({**state, "command_range": [-0.2, 0.2]})
+    np.testing.assert_allclose(fresh.command_range.numpy(), [-0.5, 0.5])  # never narrower than the initial range
+
+    fewer = make(num_envs=2, **both_on)
+    note = fewer.restore_curricula(state)
+    assert set(fewer.level.numpy().tolist()) <= {1, 2, 3, 4} and "drawn from the saved run's 4 worlds" in note
+
+    off = make(num_envs=4, terrain=TerrainCfg(init_level_max=0, curriculum=False))
+    note = off.restore_curricula(state)
+    assert off.level.numpy().tolist() == [0, 0, 0, 0], "a curriculum this config turns off is not restored"
+    np.testing.assert_allclose(off.command_range.numpy(), off.cfg.commands.lin_vel_x_range)
+    assert note.startswith("random stream")
+
+
 def test_time_outs_are_flagged_apart_from_terminations():
     env = make(num_envs=2, episode_length_s=0.1)
     for step in range(env.max_episode_length):
