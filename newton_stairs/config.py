@@ -475,7 +475,7 @@ class EnvCfg:
         return math.ceil(self.episode_length_s / self.sim.control_dt)
 
 
-def _with_long_landing(cfg: EnvCfg) -> EnvCfg:
+def with_long_landing(cfg: EnvCfg) -> EnvCfg:
     """``cfg`` with a top landing long enough for an episode at its fastest forward command (the command
     curriculum's limit when it widens), so no training episode ends off the landing's far edge."""
     c = cfg.commands
@@ -486,17 +486,17 @@ def _with_long_landing(cfg: EnvCfg) -> EnvCfg:
 
 def wheeled_stairs() -> EnvCfg:
     """The contact-guided seed's student task: 8 actions (6 legs + 2 wheels), minimal reward, no terrain sensor."""
-    return _with_long_landing(EnvCfg(task="wheeled-stairs", robot=RobotCfg("wheeled_biped")))
+    return with_long_landing(EnvCfg(task="wheeled-stairs", robot=RobotCfg("wheeled_biped")))
 
 
 def wheeled_stairs_teacher() -> EnvCfg:
     """The contact-guided seed's teacher task: wheels held, 6 leg actions."""
-    return _with_long_landing(EnvCfg(task="wheeled-stairs-teacher", robot=RobotCfg("wheeled_biped"), hold_wheels=True))
+    return with_long_landing(EnvCfg(task="wheeled-stairs-teacher", robot=RobotCfg("wheeled_biped"), hold_wheels=True))
 
 
 def biped_stairs(height_scan_px: float = 0.75) -> EnvCfg:
     """The prior-knowledge seed's task: 10 leg actions, eqs. 1-8, height scan P_x x P_y, command curriculum."""
-    return _with_long_landing(
+    return with_long_landing(
         EnvCfg(
             task="biped-stairs",
             robot=RobotCfg("biped"),

@@ -56,6 +56,7 @@ from newton_stairs.config import (
     biped_stairs,
     check,
     check_length,
+    with_long_landing,
 )
 from newton_stairs.evaluation import EvalCfg
 from newton_stairs.runner import TrainCfg, latest_checkpoint
@@ -431,9 +432,18 @@ class SweepCfg:
     heading_stiffness: float = 0.0
     """[1/s] Heading hold of the biped's yaw-rate command, in training and in every probe
     (``CommandCfg.heading_stiffness``); 0: off (the preset's)."""
+    train_num_steps: int | None = None
+    """Risers of each training staircase (``TerrainCfg.num_steps``), its landing lengthened to last the episode;
+    None: the preset's five. 1 trains on single steps, the layout the max-step measurement probes. The cost of
+    transport and the trace keep the preset's staircase."""
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
+        check(
+            self.train_num_steps is None or self.train_num_steps >= 1,
+            "train_num_steps",
+            f"must be >= 1 (None: the preset's), got {self.train_num_steps}",
+        )
         check(
             math.isfinite(self.heading_stiffness) and self.heading_stiffness >= 0,
             "heading_stiffness",
@@ -537,6 +547,9 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
 
     def train(px: float) -> TrainStage:
         env_cfg = dataclasses.replace(task(px), num_envs=cfg.num_envs, seed=cfg.seed)
+        if cfg.train_num_steps is not None:
+            terrain = dataclasses.replace(env_cfg.terrain, num_steps=cfg.train_num_steps)
+            env_cfg = with_long_landing(dataclasses.replace(env_cfg, terrain=terrain))
         train_cfg = TrainCfg(
             task="biped-stairs",
             algo="ppo",
@@ -569,6 +582,8 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         # the probes' yaw-rate command; keyed only when on, so results stored before it existed stay finished
         heading = {"heading_stiffness": cfg.heading_stiffness} if cfg.heading_stiffness else {}
         common |= heading
+        # a record of the training terrain in each result, keyed only when set (as the heading hold)
+        common |= {"train_num_steps": cfg.train_num_steps} if cfg.train_num_steps is not None else {}
 
         def measure(spec=spec):
             if cfg.search == "bisect":

@@ -18,6 +18,8 @@ ROWS = [  # probe folder, what it is
     ("gpu_it1999_px0_eval-k0.5", "the same, heading hold 0.5 only in the probe"),
     ("px0_k0.5_it2398", "CPU blind biped, heading hold 0.5, it. 2398"),
     ("k0.5_long_model_2797", "CPU scan biped, heading hold 0.5, long landing, it. 2797"),
+    ("k0.5_short_model_2797", "CPU scan biped, heading hold 0.5, 2 m landing, it. 2797"),
+    ("k0.5_seed1_it2398", "CPU scan biped, heading hold 0.5, seed 1, it. 2398"),
 ]
 print(
     "| biped | probe | climb latched | ended early | falls: before riser / stairs+landing / past it "
