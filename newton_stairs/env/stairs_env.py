@@ -367,7 +367,7 @@ class StairsEnv(VecEnv):
         draws = int(state.get("random_draws", 0))
         seed = (int(cfg.seed) + draws) % (2**31)  # advance_seed wraps to 0 past int32 max
         self.reset(levels=levels, seed=seed)
-        parts.append(f"random stream {draws} draws on")
+        parts.append(f"random stream advanced {draws} times")
         return ", ".join(parts)
 
     def step(self, actions):
