@@ -25,6 +25,9 @@ STREAM_RESET = wp.constant(1)
 STREAM_PUSH = wp.constant(2)
 """``resets.apply_pushes``: push velocities."""
 
+STREAM_TERRAIN_LANE = wp.constant(3)
+"""``stairs_layout.choose_stair_lanes``: the riser count of a reset world's staircase."""
+
 
 @wp.func
 def world_rng(seed: wp.array[wp.int32], world: int, stream: int) -> wp.uint32:

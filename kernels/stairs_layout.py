@@ -13,6 +13,11 @@ The poses are copied verbatim, without adding a per-world origin: the level tabl
 Newton stores for the worlds' static shapes (worlds at a shared origin, which Newton's separate worlds
 allow because worlds never collide with each other).
 
+With several riser counts per level (``TerrainCfg.num_steps_choices``) the table has one row per (count,
+level), a lane ``k * L + l``; ``choose_stair_lanes`` draws each reset world's count k uniformly and writes
+its lane, which ``apply_stair_levels`` then reads as its ``level`` argument. Its draw reads the device seed
+(``_rng``), so it can be captured in a graph.
+
 ``level`` is clamped to [0, L-1] on read, so an out-of-range level (a curriculum bug) still selects a
 real staircase instead of reading outside the table. The box indices are not range-checked on the host
 (that would read device data); Warp's debug mode bounds-checks them in the tests.
@@ -24,6 +29,67 @@ import warp as wp
 
 from ._checks import check_array, check_mask
 from ._math import world_is_active
+from ._rng import STREAM_TERRAIN_LANE, world_rng
+
+
+@wp.kernel(enable_backward=False)
+def choose_stair_lanes_kernel(
+    level: wp.array[wp.int32],
+    seed: wp.array[wp.int32],
+    num_levels: int,
+    num_counts: int,
+    mask: wp.array[wp.int32],
+    # outputs
+    lane: wp.array[wp.int32],
+):
+    """Draw a (masked) world's riser count uniformly and write its table row ``k * num_levels + level``.
+
+    Launch with dim=(world_count,).
+    level: (world_count,), clamped to [0, num_levels-1]. seed: (1,), the device seed. num_levels: L >= 1.
+    num_counts: K >= 1 riser counts (K = 1: lane = level, no draw). mask: (world_count,) or empty (all
+    worlds); zero leaves the world's lane untouched. lane: (world_count,) in [0, K*L-1].
+    """
+    world = wp.tid()
+    if not world_is_active(mask, world):
+        return
+    count = 0
+    if num_counts > 1:
+        count = wp.randi(world_rng(seed, world, STREAM_TERRAIN_LANE), 0, num_counts)
+    lane[world] = count * num_levels + wp.clamp(level[world], 0, num_levels - 1)
+
+
+def choose_stair_lanes(
+    level: wp.array,
+    seed: wp.array,
+    lane: wp.array,
+    *,
+    num_levels: int,
+    num_counts: int,
+    mask: wp.array | None = None,
+) -> None:
+    """Each (masked) world's lane: its terrain level with a riser count drawn uniformly from ``num_counts``.
+
+    level: ``wp.array[wp.int32]`` (world_count,). seed: ``wp.array[wp.int32]`` (1,), read on device. lane:
+    ``wp.array[wp.int32]`` (world_count,), written. num_levels: L >= 1. num_counts: K >= 1. mask: optional
+    int32 (world_count,); 0 = untouched.
+    """
+    (world_count,) = check_array("level", level, wp.int32, (None,))
+    device = level.device
+    check_array("seed", seed, wp.int32, (1,), device)
+    check_array("lane", lane, wp.int32, (world_count,), device)
+    for name, value in (("num_levels", num_levels), ("num_counts", num_counts)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(f"{name}: must be an int >= 1, got {value!r}")
+    check_mask(mask, world_count, device)
+    if world_count == 0:
+        return
+    wp.launch(
+        choose_stair_lanes_kernel,
+        dim=world_count,
+        inputs=[level, seed, num_levels, num_counts, mask],
+        outputs=[lane],
+        device=device,
+    )
 
 
 @wp.kernel(enable_backward=False)

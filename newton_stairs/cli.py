@@ -531,7 +531,7 @@ def _sweep(
     jobs: int,
     command_frame: str,
     heading_stiffness: float,
-    train_num_steps: int | None,
+    train_num_steps: tuple[int, ...] | None,
     algo_cfg: AlgoCfg,
 ) -> int:
     from newton_stairs.experiments import SweepCfg, sweep_perception
@@ -589,7 +589,8 @@ _SWEEP_ARGS = """
         heading_stiffness: Heading hold [1/s], in training and in every probe: each control step the yaw-rate
             command becomes clip(k * heading error to the stairs' +x, +-1 rad/s) (legged_gym uses 0.5); 0: off.
         train_num_steps: Risers of each training staircase; default the preset's 5. 1 trains on single steps,
-            the layout of the max-step measurement (the cost of transport and the trace keep 5 risers).
+            the layout of the max-step measurement (the cost of transport and the trace keep 5 risers); several
+            counts (1 2 5) are drawn anew at each world's reset.
 """
 
 
@@ -615,7 +616,7 @@ def sweep_perception_cmd(
     jobs: int = 1,
     command_frame: Literal["base", "world"] = "world",
     heading_stiffness: float = 0.0,
-    train_num_steps: int | None = None,
+    train_num_steps: tuple[int, ...] | None = None,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """Per height-scan length P_x: trains biped-stairs (PPO), then its max single step, cost of transport and
@@ -650,7 +651,7 @@ def reproduce_prior_knowledge_cmd(
     jobs: int = 1,
     command_frame: Literal["base", "world"] = "world",
     heading_stiffness: float = 0.0,
-    train_num_steps: int | None = None,
+    train_num_steps: tuple[int, ...] | None = None,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """The prior-knowledge seed's comparison: the biped without the height scan (P_x = 0) and with the

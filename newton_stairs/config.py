@@ -133,6 +133,9 @@ class TerrainCfg:
     """Explicit riser height per level [m] (evaluation: (0.05, 0.10, 0.15)); overrides riser_range."""
     num_steps: int = 5
     """Risers per staircase; 1 gives the single-step terrain."""
+    num_steps_choices: tuple[int, ...] = ()
+    """Riser counts a world draws from, uniformly, at each reset (e.g. (1, 2, 5): single steps and staircases
+    mixed at every level); overrides num_steps. The curriculum moves the level; the count is drawn anew."""
     approach_length: float = 1.5
     """Flat ground from the spawn point to the first riser [m] (a multiple of cell_size)."""
     top_length: float = 2.0
@@ -171,6 +174,17 @@ class TerrainCfg:
         for h in self.riser_heights:
             check_length(h, RISER_HEIGHT_RANGE, "terrain.riser_heights", each=True)
         check(self.num_steps >= 1, "terrain.num_steps", f"must be >= 1, got {self.num_steps}")
+        for count in self.num_steps_choices:
+            check(
+                isinstance(count, int) and count >= 1,
+                "terrain.num_steps_choices",
+                f"each must be an int >= 1, got {self.num_steps_choices}",
+            )
+        check(
+            len(set(self.num_steps_choices)) == len(self.num_steps_choices),
+            "terrain.num_steps_choices",
+            f"must not repeat a count, got {self.num_steps_choices}",
+        )
         check(
             0 <= self.init_level_max < self.level_count,
             "terrain.init_level_max",
@@ -191,14 +205,19 @@ class TerrainCfg:
     def level_count(self) -> int:
         return len(self.riser_heights) if self.riser_heights else self.num_levels
 
+    @property
+    def step_counts(self) -> tuple[int, ...]:
+        """Riser counts of the staircases: ``num_steps_choices``, or ``(num_steps,)``."""
+        return self.num_steps_choices or (self.num_steps,)
+
 
 def landing_for_episode(terrain: TerrainCfg, top_speed: float, seconds: float, margin: float = 1.0) -> float:
     """Top landing depth [m] on which a robot that walks at ``top_speed`` [m/s] from the spawn for a whole
     episode of ``seconds`` is still on the landing at its end: the distance covered less the last riser's x
-    (with the shortest tread), plus ``margin`` [m]; a whole number of height-grid cells, at least
+    (with the shortest tread and the fewest risers), plus ``margin`` [m]; a whole number of height-grid cells, at least
     ``terrain.top_length``. The success rule asks for no fall for the rest of the episode after the climb
     (contact-guided seed), which a landing that ends in a drop would make a speed limit."""
-    last_riser = terrain.approach_length + (terrain.num_steps - 1) * min(terrain.tread_range)
+    last_riser = terrain.approach_length + (min(terrain.step_counts) - 1) * min(terrain.tread_range)
     cells = math.ceil((max(top_speed, 0.0) * seconds - last_riser + margin) / terrain.cell_size - 1e-9)
     return max(terrain.top_length, round(cells * terrain.cell_size, 6))
 

@@ -432,17 +432,19 @@ class SweepCfg:
     heading_stiffness: float = 0.0
     """[1/s] Heading hold of the biped's yaw-rate command, in training and in every probe
     (``CommandCfg.heading_stiffness``); 0: off (the preset's)."""
-    train_num_steps: int | None = None
+    train_num_steps: tuple[int, ...] | None = None
     """Risers of each training staircase (``TerrainCfg.num_steps``), its landing lengthened to last the episode;
-    None: the preset's five. 1 trains on single steps, the layout the max-step measurement probes. The cost of
+    None: the preset's five. (1,) trains on single steps, the layout the max-step measurement probes; several
+    counts, e.g. (1, 2, 5), are drawn anew at each world's reset (``TerrainCfg.num_steps_choices``). The cost of
     transport and the trace keep the preset's staircase."""
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
+        counts = self.train_num_steps
         check(
-            self.train_num_steps is None or self.train_num_steps >= 1,
+            counts is None or (len(counts) > 0 and all(c >= 1 for c in counts) and len(set(counts)) == len(counts)),
             "train_num_steps",
-            f"must be >= 1 (None: the preset's), got {self.train_num_steps}",
+            f"must be riser counts >= 1 without repeats (None: the preset's), got {counts}",
         )
         check(
             math.isfinite(self.heading_stiffness) and self.heading_stiffness >= 0,
@@ -548,7 +550,9 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
     def train(px: float) -> TrainStage:
         env_cfg = dataclasses.replace(task(px), num_envs=cfg.num_envs, seed=cfg.seed)
         if cfg.train_num_steps is not None:
-            terrain = dataclasses.replace(env_cfg.terrain, num_steps=cfg.train_num_steps)
+            counts = cfg.train_num_steps
+            steps = {"num_steps": counts[0]} if len(counts) == 1 else {"num_steps_choices": tuple(counts)}
+            terrain = dataclasses.replace(env_cfg.terrain, **steps)
             env_cfg = with_long_landing(dataclasses.replace(env_cfg, terrain=terrain))
         train_cfg = TrainCfg(
             task="biped-stairs",
@@ -583,7 +587,9 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         heading = {"heading_stiffness": cfg.heading_stiffness} if cfg.heading_stiffness else {}
         common |= heading
         # a record of the training terrain in each result, keyed only when set (as the heading hold)
-        common |= {"train_num_steps": cfg.train_num_steps} if cfg.train_num_steps is not None else {}
+        # (one count as a number, as before several could be given)
+        counts = cfg.train_num_steps
+        common |= {} if counts is None else {"train_num_steps": counts[0] if len(counts) == 1 else list(counts)}
 
         def measure(spec=spec):
             if cfg.search == "bisect":

@@ -7,8 +7,13 @@ step boxes in Newton's ``shape_transform`` / ``shape_scale`` and the solver is t
 (``notify_model_changed(SHAPE_PROPERTIES)``, capturable in a graph). So the terrain curriculum moves
 worlds between levels freely, with no extra collision geometry per world.
 
-The height scan reads one grid shared by all worlds with one lane per level, laid side by side along
-grid y; a world's ``grid_offset`` points its world frame at the lane of its level. Treads, the approach
+With several riser counts (``TerrainCfg.num_steps_choices``) each level has one layout per count, a *lane*
+(table row ``count_index * L + level``): the curriculum moves a world's level, and each reset draws its
+count. Every lane has the boxes of the most risers; a lane with fewer parks the steps it lacks out of
+reach (``StairTerrain.parked_box``). With one count, lane and level are the same.
+
+The height scan reads one grid shared by all worlds with one lane per table row, laid side by side along
+grid y; a world's ``grid_offset`` points its world frame at its lane. Treads, the approach
 and the landing are whole multiples of the grid cell, so every riser lies on a cell edge and the
 nearest-cell lookup reproduces the boxes exactly.
 """
@@ -61,30 +66,59 @@ class StairTerrain:
         t_lo, t_hi = cfg.tread_range
         # harder levels: taller risers and shorter treads, snapped to whole cells (risers on cell edges)
         treads = [_snap(t_hi - (t_hi - t_lo) * (i / (n - 1) if n > 1 else 0.0), cell) for i in range(n)]
+        counts = cfg.step_counts
+        self.num_levels = n
+        """Curriculum levels (riser height and tread); ``levels`` holds one layout per level and riser count."""
+        self.step_counts = counts
+        """Riser counts of the staircases; a world at level l with the k-th count uses lane ``k * L + l``."""
         self.levels: list[StairsParams] = [
             StairsParams(
                 riser_height=round(h, 6),
                 tread_depth=round(min(max(t, TREAD_DEPTH_RANGE[0]), TREAD_DEPTH_RANGE[1]), 6),
-                num_steps=cfg.num_steps,
+                num_steps=count,
                 approach_length=cfg.approach_length,
                 top_length=_snap(cfg.top_length, cell),
                 width=cfg.width,
                 descent=cfg.descent,
                 wall_height=cfg.wall_height,
             )
+            for count in counts
             for h, t in zip(risers, treads, strict=True)
         ]
-        # Built geometry: the longest footprint, so its ground box covers every level.
-        self.template = max(self.levels, key=lambda p: p.length)
+        """Layout of each lane (table row): ``len(step_counts)`` blocks of the L levels."""
+        # Built geometry: the most boxes, then the longest footprint, so its ground box covers every lane.
+        self.template = max(self.levels, key=lambda p: (len(p.boxes()), p.length))
         self.box_names = [name for name, _, _ in self.template.boxes()]
-        """Prim name of each box index of the tables (every level has the same boxes, in this order)."""
+        """Prim name of each box index of the tables (every lane has the same boxes, in this order; a lane
+        with fewer risers parks its missing steps, ``parked_box``)."""
         self.box_count = len(self.box_names)
         self.tables = self._tables()
         self.heights, self.grid_origin = self._height_grid()
 
     @property
     def riser_heights(self) -> np.ndarray:
-        return np.array([p.riser_height for p in self.levels], dtype=np.float32)
+        """(L,) riser height of each curriculum level [m]."""
+        return np.array([p.riser_height for p in self.levels[: self.num_levels]], dtype=np.float32)
+
+    @property
+    def lane_num_steps(self) -> np.ndarray:
+        """(lanes,) risers of each lane's staircase."""
+        return np.array([p.num_steps for p in self.levels], dtype=np.int32)
+
+    def lane(self, level: int, count_index: int = 0) -> int:
+        """Table row of curriculum ``level`` with the ``count_index``-th riser count."""
+        return count_index * self.num_levels + level
+
+    @property
+    def parked_box(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """(centre, half extents) [m] of a step box a lane with fewer risers does not use: a 2 cm cube 1 m
+        below the ground, behind its start, outside the height grid and out of every robot's reach."""
+        return (-self.template.ground_margin - 1.0, 0.0, -1.0), (0.01, 0.01, 0.01)
+
+    def lane_boxes(self, lane: int) -> list[tuple[tuple[float, float, float], tuple[float, float, float]]]:
+        """(centre, half extents) of each box of ``lane``, in ``box_names`` order."""
+        own = {name: (centre, half) for name, centre, half in self.levels[lane].boxes()}
+        return [own.get(name, self.parked_box) for name in self.box_names]
 
     @property
     def lane_width(self) -> float:
@@ -97,8 +131,8 @@ class StairTerrain:
         pose = np.zeros((levels, boxes, 7), dtype=np.float32)
         pose[..., 6] = 1.0
         scale = np.zeros((levels, boxes, 3), dtype=np.float32)
-        for i, p in enumerate(self.levels):
-            for b, (_, centre, half) in enumerate(p.boxes()):
+        for i in range(levels):
+            for b, (centre, half) in enumerate(self.lane_boxes(i)):
                 pose[i, b, :3] = centre
                 scale[i, b] = half
         last_riser = np.array([p.last_riser_x for p in self.levels], dtype=np.float32)
@@ -116,15 +150,15 @@ class StairTerrain:
         xc = x0 + (np.arange(x_cells) + 0.5) * cell  # cell centres: a riser on an edge is never ambiguous
         yc = (np.arange(y_cells) + 0.5) * cell - self.lane_width / 2
         heights = np.zeros((x_cells, len(self.levels) * y_cells), dtype=np.float32)
-        for i, p in enumerate(self.levels):
+        for i in range(len(self.levels)):
             lane = heights[:, i * y_cells : (i + 1) * y_cells]
-            for _, (cx, cy, cz), (hx, hy, hz) in p.boxes():
+            for (cx, cy, cz), (hx, hy, hz) in self.lane_boxes(i):
                 inside = ((xc >= cx - hx) & (xc < cx + hx))[:, None] & (np.abs(yc - cy) < hy)[None, :]
                 lane[inside] = np.maximum(lane[inside], cz + hz)
         return heights, (x0, 0.0)
 
     def height_at(self, level: int, x: float, y: float = 0.0) -> float:
-        """Terrain height [m] of ``level`` at world (x, y), from the boxes' description (for tests)."""
+        """Terrain height [m] of lane ``level`` at world (x, y), from the boxes' description (for tests)."""
         tops = [cz + hz for _, (cx, cy, cz), (hx, hy, hz) in self.levels[level].boxes()
                 if cx - hx <= x < cx + hx and abs(y - cy) < hy]  # fmt: skip
         return max(tops, default=0.0)

@@ -98,6 +98,9 @@ def test_terrain_ranges_use_the_shared_bounds():
         ({"riser_range": (0.04, 0.2)}, "terrain.riser_range"),
         ({"tread_range": (0.3, 0.55)}, "terrain.tread_range"),
         ({"riser_heights": (0.1, 0.6)}, "terrain.riser_heights"),
+        ({"num_steps_choices": (1, 0)}, "terrain.num_steps_choices"),
+        ({"num_steps_choices": (2, 2)}, "terrain.num_steps_choices"),
+        ({"num_steps_choices": (1.5,)}, "terrain.num_steps_choices"),
     ]:
         with pytest.raises(ConfigError) as err:
             TerrainCfg(**kwargs)
@@ -113,6 +116,10 @@ def test_landing_for_episode_covers_the_rest_of_the_episode():
     assert landing_for_episode(terrain, 0.333, 20.0) == pytest.approx(5.0)
     assert landing_for_episode(terrain, 0.0, 20.0) == landing_for_episode(terrain, -1.0, 20.0) == 2.0
     assert landing_for_episode(TerrainCfg(num_steps=1), 1.0, 20.0, margin=0.0) == pytest.approx(18.5)
+    # mixed riser counts: the fewest risers put the landing's start nearest, so they size it
+    mixed = TerrainCfg(num_steps_choices=(5, 1, 3))
+    assert mixed.step_counts == (5, 1, 3) and TerrainCfg().step_counts == (5,)
+    assert landing_for_episode(mixed, 1.0, 20.0) == landing_for_episode(TerrainCfg(num_steps=1), 1.0, 20.0)
     # the presets' training landings: their fastest command (the biped's curriculum limit, 1.5 m/s) stays on it
     for preset, speed in ((wheeled_stairs, 1.0), (wheeled_stairs_teacher, 1.0), (biped_stairs, 1.5)):
         cfg = preset()

@@ -175,8 +175,10 @@ class StairsEnv(VecEnv):
         # --- terrain: levels, stair boxes of each world, shared height grid ----------------------
         rng = np.random.default_rng(cfg.seed)
         tables = self.terrain.tables
-        levels = len(self.terrain.levels)
         self.level = i32(rng.integers(0, cfg.terrain.init_level_max + 1, n))
+        self.num_counts = len(self.terrain.step_counts)
+        # the table row of each world: its level, and with several riser counts the count drawn at its reset
+        self.lane = self.level if self.num_counts == 1 else zeros(n, wp.int32)
         self.grid_offset = zeros(n, wp.vec3)
         self.last_riser_x = zeros(n)
         self.level_box_pose = wp.array(tables.box_pose, dtype=wp.transform, device=d)
@@ -188,7 +190,7 @@ class StairsEnv(VecEnv):
         self.contact_bodies = i32(self._contact_bodies())
         self.grid = HeightGrid(wp.array(self.terrain.heights, dtype=wp.float32, device=d), self.terrain.grid_origin,
                                cfg.terrain.cell_size)  # fmt: skip
-        self.num_levels = levels
+        self.num_levels = self.terrain.num_levels
 
         # --- domain randomization (drawn once per world) -----------------------------------------
         self.friction = f32(self._randomize_model(rng))
@@ -271,11 +273,12 @@ class StairsEnv(VecEnv):
         self.time_outs_t = wp.to_torch(self.time_outs)
         self._episode_length_t = wp.to_torch(self.episode_length)
         views = (
-            "completed", "last_sums", "last_success", "last_climbed", "level", "nan_resets", "command_range",
-            "terminated",
+            "completed", "last_sums", "last_success", "last_climbed", "level", "lane", "nan_resets",
+            "command_range", "terminated",
         )  # fmt: skip
         self._log_views = {name: wp.to_torch(getattr(self, name)) for name in views}
         self._log_views["riser_heights"] = torch.as_tensor(self.terrain.riser_heights, device=self.device)
+        self._log_views["lane_num_steps"] = torch.as_tensor(self.terrain.lane_num_steps, device=self.device)
         self._bc_views = [wp.to_torch(bufs["bc_weight"]) for bufs in self.obs_sets if "bc_weight" in bufs]
 
         # --- first reset of every world, then capture the step -------------------------------------
@@ -429,7 +432,7 @@ class StairsEnv(VecEnv):
         )
         metrics.update_stair_progress(
             self.base_pose, self.terrain_z, self.last_riser_x, self.body_q2d, self.contact_bodies, self.grid_offset,
-            self.grid, self.level, self.level_landing_z, self.climbed, self.fell_after_climb, self.success,
+            self.grid, self.lane, self.level_landing_z, self.climbed, self.fell_after_climb, self.success,
             max_tilt=t.max_tilt, min_base_height=min_height,
         )  # fmt: skip
         metrics.compute_fall(
@@ -512,8 +515,13 @@ class StairsEnv(VecEnv):
 
         cfg = self.cfg
         model = self.scene.model
+        if self.num_counts > 1:
+            stairs_layout.choose_stair_lanes(
+                self.level, self.seed, self.lane, num_levels=self.num_levels, num_counts=self.num_counts,
+                mask=self.reset_mask,
+            )  # fmt: skip
         stairs_layout.apply_stair_levels(
-            self.level, self.level_box_pose, self.level_box_scale, self.box_shape, self.level_grid_offset,
+            self.lane, self.level_box_pose, self.level_box_scale, self.box_shape, self.level_grid_offset,
             self.level_last_riser_x, model.shape_transform, model.shape_scale, self.grid_offset, self.last_riser_x,
             mask=self.reset_mask,
         )  # fmt: skip
@@ -648,6 +656,8 @@ class StairsEnv(VecEnv):
         level = t["level"].long()
         log["/terrain/level"] = level.float().mean()
         log["/terrain/riser_height"] = t["riser_heights"][level].mean()
+        if self.num_counts > 1:
+            log["/terrain/num_steps"] = t["lane_num_steps"][t["lane"].long()].float().mean()
         if self._bc_views:
             gates = self._bc_views[self.parity].mean(0)
             log["/gates/w"], log["/gates/up"], log["/gates/down"] = gates[0], gates[1], gates[2]

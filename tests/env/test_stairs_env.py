@@ -106,8 +106,8 @@ def test_the_student_commands_wheel_speed(envs):
 def _teleport(env, world, x, z_over_terrain=None, vx=0.0):
     q = world_view(env, env.scene.state_0.joint_q)
     qd = world_view(env, env.scene.state_0.joint_qd)
-    level = int(env.level.numpy()[world])
-    height = env.terrain.height_at(level, x)
+    lane = int(env.lane.numpy()[world])  # the world's table row (its level, with one riser count)
+    height = env.terrain.height_at(lane, x)
     q[world, 0] = x
     q[world, 2] = height + (z_over_terrain or env.robot.standing_base_height + 0.01)
     qd[world, :] = 0.0
@@ -194,6 +194,38 @@ def test_terrain_curriculum_moves_levels_up_and_down():
     assert levels[0] == 4, "climbed -> one level up"
     assert levels[1] == 2, "covered less than half the commanded distance -> one level down"
     assert float(env.last_riser_x.numpy()[0]) < landing_x - 0.6  # level 4's treads are shorter
+
+
+def test_mixed_riser_counts_give_each_world_its_own_staircase():
+    """num_steps_choices (1, 3): each world's boxes, last riser and landing follow the count its reset drew.
+    Placed on the middle of the second tread of a three-riser layout, a one-riser world stands on its landing
+    (h below, climbed) and a three-riser world on its second step (2 h below, not climbed); a new reset draws
+    the counts again."""
+    terrain = TerrainCfg(riser_heights=(0.05, 0.10), num_steps_choices=(1, 3), init_level_max=1, curriculum=False)
+    env = make(num_envs=24, terrain=terrain)
+    env.reset()
+    t, lane, level = env.terrain, env.lane.numpy().copy(), env.level.numpy().copy()  # (CPU numpy() is a view)
+    np.testing.assert_array_equal(lane % 2, level)
+    counts = t.lane_num_steps[lane]
+    assert set(counts) == {1, 3}  # 24 draws: both counts (a miss has probability 2^-23)
+    transform, scale = env.scene.model.shape_transform.numpy(), env.scene.model.shape_scale.numpy()
+    box_shape = env.box_shape.numpy()
+    for w in range(env.num_envs):
+        boxes = t.lane_boxes(int(lane[w]))
+        np.testing.assert_allclose(transform[box_shape[w], :3], [c for c, _ in boxes], atol=1e-6)
+        np.testing.assert_allclose(scale[box_shape[w]], [h for _, h in boxes], atol=1e-6)
+    layouts = [t.levels[i] for i in lane]
+    np.testing.assert_allclose(env.last_riser_x.numpy(), [p.last_riser_x for p in layouts], atol=1e-6)
+    for w, p in enumerate(layouts):
+        _teleport(env, w, p.first_riser_x + 1.5 * p.tread_depth)
+    for _ in range(10):
+        env.step(torch.zeros(env.num_envs, env.num_actions))
+    rise = env.base_pose.numpy()[:, 2] - env.robot.standing_base_height
+    top = np.array([min(p.num_steps, 2) * p.riser_height for p in layouts])
+    np.testing.assert_allclose(rise, top, atol=0.03)  # the parked steps of a one-riser world hold nothing up
+    np.testing.assert_array_equal(env.climbed.numpy(), counts == 1)
+    env.reset(seed=env.cfg.seed + 100)
+    assert (env.lane.numpy() != lane).any() and (env.lane.numpy() % 2 == level).all()
 
 
 @pytest.mark.parametrize("wall_height", [0.0, 0.5])

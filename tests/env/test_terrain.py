@@ -62,6 +62,38 @@ def test_tables_hold_steps_then_walls_per_level():
     assert t.box_scale[1, steps, 2] > t.box_scale[0, steps, 2]
 
 
+def test_mixed_riser_counts_get_one_lane_per_count_and_level():
+    """num_steps_choices (1, 3), two levels: lanes k * 2 + level; every lane has the three-riser boxes, and a
+    one-riser lane parks the two steps it lacks below the ground, outside the height grid."""
+    cfg = TerrainCfg(riser_heights=(0.05, 0.15), num_steps_choices=(1, 3), wall_height=0.5)
+    terrain = StairTerrain(cfg)
+    assert (terrain.num_levels, len(terrain.levels), terrain.step_counts) == (2, 4, (1, 3))
+    assert terrain.lane_num_steps.tolist() == [1, 1, 3, 3] and terrain.lane(1, 1) == 3
+    np.testing.assert_allclose(terrain.riser_heights, [0.05, 0.15])
+    assert terrain.box_names == ["step_00", "step_01", "step_02", "wall_0", "wall_1"]
+    assert terrain.template.num_steps == 3
+    (px, _, pz), half = terrain.parked_box
+    assert pz + half[2] < -0.9  # below the ground
+    assert px + half[0] < terrain.grid_origin[0]  # behind the grid's first cell
+    t = terrain.tables
+    for lane, p in enumerate(terrain.levels):
+        assert p.riser_height == cfg.riser_heights[lane % 2] and p.num_steps == cfg.num_steps_choices[lane // 2]
+        own = {name: c for name, c, _ in p.boxes()}
+        for b, name in enumerate(terrain.box_names):
+            centre = own.get(name, terrain.parked_box[0])
+            np.testing.assert_allclose(t.box_pose[lane, b, :3], centre, atol=1e-6)
+        assert t.last_riser_x[lane] == pytest.approx(p.last_riser_x)
+        assert t.landing_z[lane] == pytest.approx(p.top_height - p.riser_height / 2)
+        xc, yc, grid = _cell_centres(terrain, lane)
+        np.testing.assert_allclose(grid[:, np.argmin(np.abs(yc))], [p.height_at(x) for x in xc], atol=1e-6)
+        assert grid.max() == pytest.approx(p.top_height + 0.5)  # its own walls, nothing of a longer layout
+    # one count is the single-lane terrain of before
+    one = StairTerrain(TerrainCfg(riser_heights=(0.05, 0.15), num_steps_choices=(3,), wall_height=0.5))
+    np.testing.assert_array_equal(one.tables.box_pose, t.box_pose[2:])
+    np.testing.assert_array_equal(one.heights, StairTerrain(TerrainCfg(riser_heights=(0.05, 0.15), num_steps=3,
+                                                                       wall_height=0.5)).heights)  # fmt: skip
+
+
 def test_no_walls_leaves_only_the_steps():
     terrain = StairTerrain(TerrainCfg(wall_height=0.0))
     assert terrain.box_names == [f"step_{i:02d}" for i in range(len(terrain.template.segments()))]

@@ -204,21 +204,26 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
     assert all(r["probes"][0][0] == 0.05 for r in rows)  # bisection probes low first
 
 
-def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys):
+@pytest.mark.parametrize(
+    ("counts", "num_steps", "choices", "key"), [(["1"], 1, [], 1), (["1", "3"], 5, [1, 3], [1, 3])]
+)
+def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys, counts, num_steps, choices, key):
     """--command-frame base --heading-stiffness 0.5 trains and probes in the base frame with the heading hold,
-    --train-num-steps 1 trains on single steps; the other frame without them measures again (its probes observe
-    the command differently), while the finished training stays; the results of a sweep without the heading
-    hold or the training riser count carry no key of them."""
+    --train-num-steps 1 trains on single steps (1 3: one or three risers, drawn at each reset); the other frame
+    without them measures again (its probes observe the command differently), while the finished training
+    stays; the results of a sweep without the heading hold or the training riser count carry no key of them."""
     argv = ["reproduce", "prior-knowledge", "--root", str(tmp_path), "--px", "0.75", *SWEEP_FAST, *TINY]
-    assert main([*argv, "--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", "1"]) == 0
+    assert main([*argv, "--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", *counts]) == 0
     run = json.loads((tmp_path / "px0.75" / "config.json").read_text())
     assert run["env"]["commands"]["frame"] == "base"
     assert run["env"]["commands"]["heading_stiffness"] == 0.5
-    # one riser, and a landing that still lasts a 20 s episode at 1.5 m/s: 30 m - 1.5 m to the riser + 1 m
-    assert run["env"]["terrain"]["num_steps"] == 1 and run["env"]["terrain"]["top_length"] == 29.5
+    # one riser at the fewest, and a landing that still lasts a 20 s episode at 1.5 m/s: 30 m - 1.5 m to the
+    # riser + 1 m
+    terrain = run["env"]["terrain"]
+    assert (terrain["num_steps"], terrain["num_steps_choices"], terrain["top_length"]) == (num_steps, choices, 29.5)
     measured = json.loads((tmp_path / "report" / "px0.75.json").read_text())
     assert (measured["command_frame"], measured["heading_stiffness"]) == ("base", 0.5)
-    assert measured["train_num_steps"] == 1
+    assert measured["train_num_steps"] == key
     # keyed by the top landing it ran on (0.2 s episodes: the 2 m minimum), so one of the old landing is stale
     cot = json.loads((tmp_path / "report" / "px0.75_cot.json").read_text())
     assert measured["top_length"] == cot["top_length"] == 2.0
@@ -257,6 +262,7 @@ def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
         (["sweep", "perception", "--jobs", "0"], "--jobs"),
         (["reproduce", "prior-knowledge", "--heading-stiffness", "-1"], "--heading-stiffness"),
         (["sweep", "perception", "--train-num-steps", "0"], "--train-num-steps"),
+        (["sweep", "perception", "--train-num-steps", "2", "2"], "--train-num-steps"),
     ],
 )
 def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):

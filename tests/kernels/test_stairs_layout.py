@@ -1,10 +1,12 @@
-"""stairs_layout: per-world stair boxes from a level table, against a NumPy reference."""
+"""stairs_layout: per-world stair boxes from a level table and each world's riser-count lane, against NumPy
+references (the lane's draw replicated bitwise)."""
 
 import numpy as np
 import pytest
 import warp as wp
 
-from newton_stairs.kernels.stairs_layout import apply_stair_levels
+from newton_stairs.kernels._rng import STREAM_COUNT, STREAM_TERRAIN_LANE
+from newton_stairs.kernels.stairs_layout import apply_stair_levels, choose_stair_lanes
 
 pytestmark = pytest.mark.usefixtures("warp_mode")
 
@@ -183,3 +185,70 @@ def test_launcher_validation(device):
             apply_stair_levels(**{**args, name: bad})
     with pytest.raises(ValueError, match=r"^mask: expected shape \(7,\)"):
         apply_stair_levels(**args, mask=wp.zeros(6, dtype=wp.int32, device=device))
+
+
+def run_lanes(level, seed, device, num_counts, mask=None, fill=-1):
+    lane = wp.array(np.full(level.shape[0], fill, np.int32), dtype=wp.int32, device=device)
+    choose_stair_lanes(
+        wp.array(level, dtype=wp.int32, device=device),
+        wp.array([seed], dtype=wp.int32, device=device),
+        lane,
+        num_levels=LEVEL_COUNT,
+        num_counts=num_counts,
+        mask=None if mask is None else wp.array(mask, dtype=wp.int32, device=device),
+    )
+    return lane.numpy()
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+@pytest.mark.parametrize("num_counts", [1, 3])
+def test_lanes_match_reference(device, npref, world_count, num_counts):
+    rng = np.random.default_rng(world_count + num_counts)
+    level = rng.integers(-2, LEVEL_COUNT + 2, world_count).astype(np.int32)  # out of range: clamped
+    seed = 12345
+    worlds = np.arange(world_count)
+    count = npref.warp_randi(seed, worlds * STREAM_COUNT + STREAM_TERRAIN_LANE, num_counts) if num_counts > 1 else 0
+    expected = count * LEVEL_COUNT + np.clip(level, 0, LEVEL_COUNT - 1)
+    np.testing.assert_array_equal(run_lanes(level, seed, device, num_counts), expected)
+
+
+def test_one_count_gives_the_level_and_three_counts_are_drawn_evenly(device):
+    level = np.arange(3000, dtype=np.int32) % LEVEL_COUNT
+    np.testing.assert_array_equal(run_lanes(level, 7, device, 1), level)
+    lane = run_lanes(level, 7, device, 3)
+    np.testing.assert_array_equal(lane % LEVEL_COUNT, level)  # the level is kept, only the count is drawn
+    share = np.bincount(lane // LEVEL_COUNT, minlength=3) / lane.size
+    np.testing.assert_allclose(share, 1 / 3, atol=0.03)  # 3000 draws: 3 sigma of a share is 0.026
+    assert (run_lanes(level, 8, device, 3) != lane).any()  # another seed, other draws
+
+
+def test_masked_world_lane_untouched(device, world_mask):
+    mask, _ = world_mask(7, device)
+    level = np.arange(7, dtype=np.int32) % LEVEL_COUNT
+    lane = run_lanes(level, 3, device, 2, mask=mask)
+    assert (lane[mask == 0] == -1).all()
+    assert (lane[mask == 1] % LEVEL_COUNT == level[mask == 1]).all()
+
+
+def test_lane_launcher_validation(device):
+    args = {
+        "level": wp.zeros(7, dtype=wp.int32, device=device),
+        "seed": wp.zeros(1, dtype=wp.int32, device=device),
+        "lane": wp.zeros(7, dtype=wp.int32, device=device),
+    }
+    choose_stair_lanes(**args, num_levels=LEVEL_COUNT, num_counts=2)  # the valid call runs
+    cases = [
+        ({"level": wp.zeros(7, dtype=float, device=device)}, {}, "^level: expected dtype int32, got float32"),
+        ({"seed": wp.zeros(2, dtype=wp.int32, device=device)}, {}, r"^seed: expected shape \(1,\)"),
+        ({"lane": wp.zeros(6, dtype=wp.int32, device=device)}, {}, r"^lane: expected shape \(7,\)"),
+        ({}, {"num_levels": 0}, "^num_levels: must be an int >= 1, got 0"),
+        ({}, {"num_counts": 1.5}, "^num_counts: must be an int >= 1, got 1.5"),
+        ({}, {"num_counts": True}, "^num_counts: must be an int >= 1, got True"),
+    ]
+    for arrays, sizes, pattern in cases:
+        with pytest.raises(ValueError, match=pattern):
+            choose_stair_lanes(**{**args, **arrays}, **({"num_levels": LEVEL_COUNT, "num_counts": 2} | sizes))
+    with pytest.raises(ValueError, match=r"^mask: expected shape \(7,\)"):
+        choose_stair_lanes(
+            **args, num_levels=LEVEL_COUNT, num_counts=2, mask=wp.zeros(6, dtype=wp.int32, device=device)
+        )
