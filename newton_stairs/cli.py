@@ -95,6 +95,8 @@ def demo(
 
 
 DEFAULT_ALGO = AlgoCfg()
+BIPED_ALGO = AlgoCfg(symmetry=True)
+"""The biped pipelines' PPO: with the prior-knowledge seed's mirror loss (eq. 9)."""
 
 _ARGV: list[str] = []
 """This invocation's arguments (``train --distributed`` relaunches them under torchrun)."""
@@ -591,6 +593,8 @@ _SWEEP_ARGS = """
         train_num_steps: Risers of each training staircase; default the preset's 5. 1 trains on single steps,
             the layout of the max-step measurement (the cost of transport and the trace keep 5 risers); several
             counts (1 2 5) are drawn anew at each world's reset.
+        algo_cfg: PPO settings of the training runs; the seed's symmetry (mirror) loss is on
+            (--algo-cfg.no-symmetry turns it off).
 """
 
 
@@ -617,7 +621,7 @@ def sweep_perception_cmd(
     command_frame: Literal["base", "world"] = "world",
     heading_stiffness: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
-    algo_cfg: AlgoCfg = DEFAULT_ALGO,
+    algo_cfg: AlgoCfg = BIPED_ALGO,
 ) -> int:
     """Per height-scan length P_x: trains biped-stairs (PPO), then its max single step, cost of transport and
     a joint trace.
@@ -652,7 +656,7 @@ def reproduce_prior_knowledge_cmd(
     command_frame: Literal["base", "world"] = "world",
     heading_stiffness: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
-    algo_cfg: AlgoCfg = DEFAULT_ALGO,
+    algo_cfg: AlgoCfg = BIPED_ALGO,
 ) -> int:
     """The prior-knowledge seed's comparison: the biped without the height scan (P_x = 0) and with the
     seed's best scan (P_x = 0.75 m), each trained, then max single step, cost of transport, joint trace.

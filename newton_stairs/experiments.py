@@ -407,7 +407,8 @@ class SweepCfg:
     num_envs: int = 4096
     device: str = "auto"
     save_interval: int = 100
-    algo_cfg: AlgoCfg = AlgoCfg()
+    algo_cfg: AlgoCfg = AlgoCfg(symmetry=True)
+    """PPO of the training runs, with the prior-knowledge seed's symmetry (mirror) loss, eq. 9."""
     eval: EvalCfg = field(default_factory=EvalCfg)
     """Episodes, seed, tread, speed and episode length of every probe."""
     search: Literal["grid", "bisect"] = "grid"

@@ -205,16 +205,21 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    ("counts", "num_steps", "choices", "key"), [(["1"], 1, [], 1), (["1", "3"], 5, [1, 3], [1, 3])]
+    ("counts", "num_steps", "choices", "key", "symmetry"),
+    [(["1"], 1, [], 1, []), (["1", "3"], 5, [1, 3], [1, 3], ["--algo-cfg.no-symmetry"])],
 )
-def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys, counts, num_steps, choices, key):
+def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys, counts, num_steps, choices, key,
+                                                            symmetry):  # fmt: skip
     """--command-frame base --heading-stiffness 0.5 trains and probes in the base frame with the heading hold,
-    --train-num-steps 1 trains on single steps (1 3: one or three risers, drawn at each reset); the other frame
-    without them measures again (its probes observe the command differently), while the finished training
-    stays; the results of a sweep without the heading hold or the training riser count carry no key of them."""
+    --train-num-steps 1 trains on single steps (1 3: one or three risers, drawn at each reset), with the seed's
+    symmetry loss unless --algo-cfg.no-symmetry; the other frame without them measures again (its probes
+    observe the command differently), while the finished training stays; the results of a sweep without the
+    heading hold or the training riser count carry no key of them."""
     argv = ["reproduce", "prior-knowledge", "--root", str(tmp_path), "--px", "0.75", *SWEEP_FAST, *TINY]
-    assert main([*argv, "--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", *counts]) == 0
+    flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", *counts, *symmetry]
+    assert main([*argv, *flags]) == 0
     run = json.loads((tmp_path / "px0.75" / "config.json").read_text())
+    assert run["train"]["algo_cfg"]["symmetry"] == (not symmetry)  # on unless --algo-cfg.no-symmetry
     assert run["env"]["commands"]["frame"] == "base"
     assert run["env"]["commands"]["heading_stiffness"] == 0.5
     # one riser at the fewest, and a landing that still lasts a 20 s episode at 1.5 m/s: 30 m - 1.5 m to the
