@@ -65,8 +65,10 @@ if runs.is_dir():
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
     from training_curves import read_run
 
-    print("\n| run | iterations | /terrain/level first / last 50 it. | /episode/climbed first / last 50 it. | "
-          "/terrain/num_steps last 50 it. |")
+    print(
+        "\n| run | iterations | /terrain/level first / last 50 it. | /episode/climbed first / last 50 it. | "
+        "/terrain/num_steps last 50 it. |"
+    )
     print("|---|---|---|---|---|")
     for name, lo, hi in (
         ("ss2-px0.75", 3598, 3996),
@@ -87,5 +89,7 @@ if runs.is_dir():
         if not len(level):
             continue
         mean_steps = f"{steps[-50:].mean():.2f}" if len(steps) else "1 (fixed)"
-        print(f"| {name} | {lo}-{hi} | {level[:50].mean():.2f} / {level[-50:].mean():.2f} | "
-              f"{climbed[:50].mean():.3f} / {climbed[-50:].mean():.3f} | {mean_steps} |")
+        print(
+            f"| {name} | {lo}-{hi} | {level[:50].mean():.2f} / {level[-50:].mean():.2f} | "
+            f"{climbed[:50].mean():.3f} / {climbed[-50:].mean():.3f} | {mean_steps} |"
+        )
