@@ -14,6 +14,7 @@ RUNS = [
     ("mixed_it3996", "mixed 1 / 2 / 5 risers, 400 it. (it. 3996)"),
     ("mixed_it4395", "mixed, 800 it. (it. 4395)"),
     ("mixed_it4795", "mixed, 1200 it. (it. 4795)"),
+    ("mixed_it5195", "mixed, 1600 it. (it. 5195)"),
     ("mixed_seed1_it4395", "mixed, 800 it., the last 400 with seed 1 (it. 4395)"),
     ("symmetry_it4395", "mixed, 800 it., the last 400 with the symmetry loss (it. 4395)"),
 ]
@@ -75,6 +76,7 @@ if runs.is_dir():
         ("mx-px0.75", 3598, 3996),
         ("mx2-px0.75", 3997, 4395),
         ("mx2-px0.75", 4396, 4795),
+        ("mx2-px0.75", 4796, 5195),
         ("mx2s1-px0.75", 3997, 4395),
         ("mxs-px0.75", 3997, 4395),
     ):
