@@ -90,23 +90,6 @@ def random_poses(rng: np.random.Generator, n: int, low=(-1.0, -1.0, 0.2), high=(
     return np.concatenate([pos, _random_quats(rng, n, max_tilt)], axis=1).astype(np.float32)
 
 
-_U32 = np.uint64(0xFFFFFFFF)
-
-
-def _pcg(state):
-    """Warp 1.19 ``rand_pcg`` (native/rand.h) on uint32 values held in uint64."""
-    b = (state * np.uint64(747796405) + np.uint64(2891336453)) & _U32
-    c = (((b >> ((b >> np.uint64(28)) + np.uint64(4))) ^ b) * np.uint64(277803737)) & _U32
-    return (c >> np.uint64(22)) ^ c
-
-
-def warp_randi(seed: int, offsets, n: int) -> np.ndarray:
-    """First ``wp.randi(state, 0, n)`` of ``wp.rand_init(seed, offset)`` per offset (bitwise)."""
-    offsets = np.asarray(offsets, np.int64).astype(np.uint64) & _U32
-    state = _pcg((np.uint64(seed & 0xFFFFFFFF) + _pcg(offsets)) & _U32)
-    return (_pcg(state) % np.uint64(n)).astype(np.int32)
-
-
 @pytest.fixture
 def npref():
     """NumPy helpers shared by the reference implementations (float64 math on float32 inputs)."""
@@ -115,5 +98,4 @@ def npref():
         quat_to_matrix=quat_to_matrix,
         rotate_inv=rotate_inv,
         random_poses=random_poses,
-        warp_randi=warp_randi,
     )

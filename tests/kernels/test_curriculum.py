@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import warp as wp
+from warp_rng_ref import warp_randi
 
 from newton_stairs.kernels._rng import STREAM_COUNT, STREAM_TERRAIN_LEVEL
 from newton_stairs.kernels.curriculum import update_command_range, update_terrain_levels
@@ -12,21 +13,6 @@ pytestmark = pytest.mark.usefixtures("warp_mode")
 
 WORLD_COUNTS = (1, 7, 1024)
 LEVEL_COUNT = 10
-U32 = np.uint64(0xFFFFFFFF)
-
-
-def pcg(state):
-    """Warp 1.19 ``rand_pcg`` (native/rand.h) on uint32 values held in uint64."""
-    b = (state * np.uint64(747796405) + np.uint64(2891336453)) & U32
-    c = (((b >> ((b >> np.uint64(28)) + np.uint64(4))) ^ b) * np.uint64(277803737)) & U32
-    return (c >> np.uint64(22)) ^ c
-
-
-def warp_randi(seed: int, offsets: np.ndarray, n: int) -> np.ndarray:
-    """First ``wp.randi(state, 0, n)`` of ``wp.rand_init(seed, offset)`` per offset."""
-    offsets = np.asarray(offsets, np.int64).astype(np.uint64) & U32
-    state = pcg((np.uint64(seed & 0xFFFFFFFF) + pcg(offsets)) & U32)
-    return (pcg(state) % np.uint64(n)).astype(np.int32)
 
 
 def reference_levels(reset_mask, distance, command_distance, climbed, level, seed):

@@ -8,8 +8,9 @@ The random draws are checked bitwise-or-1-ulp against a NumPy replica of Warp 1.
 import numpy as np
 import pytest
 import warp as wp
+from warp_rng_ref import WarpRng
 
-from newton_stairs.kernels._rng import STREAM_COUNT, STREAM_PUSH, STREAM_RESET
+from newton_stairs.kernels._rng import STREAM_PUSH, STREAM_RESET
 from newton_stairs.kernels.resets import advance_seed, apply_pushes, compute_dones, reset_worlds
 
 pytestmark = pytest.mark.usefixtures("warp_mode")
@@ -18,33 +19,10 @@ WORLD_COUNTS = (1, 7, 1024)
 JOINT_COUNT = 8
 COORDS = 7 + JOINT_COUNT
 DOFS = 6 + JOINT_COUNT
-U32 = np.uint64(0xFFFFFFFF)
 FILL = -7.0
 NOISE = {"spawn_xy_noise": 0.3, "spawn_yaw_noise": 0.6, "joint_pos_noise": 0.1}
 RANGES = {"lin_vel_y_range": (-0.2, 0.3), "yaw_rate_range": (-0.5, 0.5)}
 COMMAND_RANGE = (-0.5, 1.0)
-
-
-def pcg(state):
-    """Warp 1.19 ``rand_pcg`` (native/rand.h) on uint32 values held in uint64."""
-    b = (state * np.uint64(747796405) + np.uint64(2891336453)) & U32
-    c = (((b >> ((b >> np.uint64(28)) + np.uint64(4))) ^ b) * np.uint64(277803737)) & U32
-    return (c >> np.uint64(22)) ^ c
-
-
-class WarpRng:
-    """``wp.rand_init(seed, world * STREAM_COUNT + stream)`` per world, then successive ``wp.randf`` draws."""
-
-    def __init__(self, seed: int, world_count: int, stream: int):
-        offsets = (np.arange(world_count, dtype=np.uint64) * np.uint64(STREAM_COUNT) + np.uint64(stream)) & U32
-        self.state = pcg((np.uint64(seed & 0xFFFFFFFF) + pcg(offsets)) & U32)
-
-    def uniform(self, lo, hi) -> np.ndarray:
-        """``wp.randf(state, lo, hi)`` = (hi - lo) * u + lo in float32, u = (pcg(state) >> 8) / 2^24."""
-        self.state = pcg(self.state)
-        u = (self.state >> np.uint64(8)).astype(np.float32) * np.float32(1.0 / 16777216.0)
-        lo, hi = np.float32(lo), np.float32(hi)
-        return (hi - lo) * u + lo
 
 
 def quat_mul(a, b):

@@ -4,6 +4,7 @@ references (the lane's draw replicated bitwise)."""
 import numpy as np
 import pytest
 import warp as wp
+from warp_rng_ref import warp_randi
 
 from newton_stairs.kernels._rng import STREAM_COUNT, STREAM_TERRAIN_LANE
 from newton_stairs.kernels.stairs_layout import apply_stair_levels, choose_stair_lanes
@@ -202,12 +203,12 @@ def run_lanes(level, seed, device, num_counts, mask=None, fill=-1):
 
 @pytest.mark.parametrize("world_count", WORLD_COUNTS)
 @pytest.mark.parametrize("num_counts", [1, 3])
-def test_lanes_match_reference(device, npref, world_count, num_counts):
+def test_lanes_match_reference(device, world_count, num_counts):
     rng = np.random.default_rng(world_count + num_counts)
     level = rng.integers(-2, LEVEL_COUNT + 2, world_count).astype(np.int32)  # out of range: clamped
     seed = 12345
     worlds = np.arange(world_count)
-    count = npref.warp_randi(seed, worlds * STREAM_COUNT + STREAM_TERRAIN_LANE, num_counts) if num_counts > 1 else 0
+    count = warp_randi(seed, worlds * STREAM_COUNT + STREAM_TERRAIN_LANE, num_counts) if num_counts > 1 else 0
     expected = count * LEVEL_COUNT + np.clip(level, 0, LEVEL_COUNT - 1)
     np.testing.assert_array_equal(run_lanes(level, seed, device, num_counts), expected)
 
