@@ -277,6 +277,11 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
     remaining = cfg.max_iterations - runner.current_learning_iteration
     if remaining > 0:
         runner.learn(num_learning_iterations=remaining, init_at_random_ep_len=resume is None)
+    else:
+        progress(
+            f"nothing to train: the run is at iteration {runner.current_learning_iteration} and max_iterations is "
+            f"{cfg.max_iterations}, the total count (raise --max-iterations above {runner.current_learning_iteration})"
+        )
     if dist is not None:
         # a checksum of the actor's weights per rank: equal on every rank when the gradients were all-reduced
         total = sum(float(p.detach().double().sum()) for p in runner.alg.get_policy().parameters())

@@ -48,6 +48,10 @@ def test_resume_continues_the_iteration_count(tmp_path, teacher_run, capsys):
     curricula = saved["infos"]["curricula"]
     assert len(curricula["terrain_levels"]) == 4 and len(curricula["command_range"]) == 2
     assert curricula["random_draws"] > 0
+    # max_iterations is the total: a run already past it trains nothing and says so
+    assert main(["train", "--algo", "ppo", "--run-dir", str(run), *SMALL, "--max-iterations", "3"]) == 0
+    assert "nothing to train: the run is at iteration 4 and max_iterations is 3" in capsys.readouterr().out
+    assert {p.name for p in run.glob("model_*.pt")} == names
 
 
 def test_a_checkpoint_without_curricula_resumes_with_fresh_ones(tmp_path, teacher_run, capsys):
