@@ -16,7 +16,9 @@ allow because worlds never collide with each other).
 With several riser counts per level (``TerrainCfg.num_steps_choices``) the table has one row per (count,
 level), a lane ``k * L + l``; ``choose_stair_lanes`` draws each reset world's count k uniformly and writes
 its lane, which ``apply_stair_levels`` then reads as its ``level`` argument. Its draw reads the device seed
-(``_rng``), so it can be captured in a graph.
+(``_rng``), so it can be captured in a graph. With ``per_world`` a world keeps one count for the whole run,
+k = world mod K (legged_gym's terrain types, one per column of worlds), so the curriculum moves the worlds of
+each count on their own instead of one level for every count a world happens to draw.
 
 ``level`` is clamped to [0, L-1] on read, so an out-of-range level (a curriculum bug) still selects a
 real staircase instead of reading outside the table. The box indices are not range-checked on the host
@@ -38,23 +40,28 @@ def choose_stair_lanes_kernel(
     seed: wp.array[wp.int32],
     num_levels: int,
     num_counts: int,
+    per_world: int,
     mask: wp.array[wp.int32],
     # outputs
     lane: wp.array[wp.int32],
 ):
-    """Draw a (masked) world's riser count uniformly and write its table row ``k * num_levels + level``.
+    """Pick a (masked) world's riser count and write its table row ``k * num_levels + level``.
 
     Launch with dim=(world_count,).
     level: (world_count,), clamped to [0, num_levels-1]. seed: (1,), the device seed. num_levels: L >= 1.
-    num_counts: K >= 1 riser counts (K = 1: lane = level, no draw). mask: (world_count,) or empty (all
-    worlds); zero leaves the world's lane untouched. lane: (world_count,) in [0, K*L-1].
+    num_counts: K >= 1 riser counts (K = 1: lane = level, no draw). per_world: 0 draws k uniformly, nonzero
+    takes k = world mod K (no draw). mask: (world_count,) or empty (all worlds); zero leaves the world's lane
+    untouched. lane: (world_count,) in [0, K*L-1].
     """
     world = wp.tid()
     if not world_is_active(mask, world):
         return
     count = 0
     if num_counts > 1:
-        count = wp.randi(world_rng(seed, world, STREAM_TERRAIN_LANE), 0, num_counts)
+        if per_world != 0:
+            count = world % num_counts
+        else:
+            count = wp.randi(world_rng(seed, world, STREAM_TERRAIN_LANE), 0, num_counts)
     lane[world] = count * num_levels + wp.clamp(level[world], 0, num_levels - 1)
 
 
@@ -65,13 +72,15 @@ def choose_stair_lanes(
     *,
     num_levels: int,
     num_counts: int,
+    per_world: bool = False,
     mask: wp.array | None = None,
 ) -> None:
-    """Each (masked) world's lane: its terrain level with a riser count drawn uniformly from ``num_counts``.
+    """Each (masked) world's lane: its terrain level with a riser count drawn uniformly from ``num_counts``
+    (``per_world``: the world's own count, world index mod ``num_counts``).
 
     level: ``wp.array[wp.int32]`` (world_count,). seed: ``wp.array[wp.int32]`` (1,), read on device. lane:
-    ``wp.array[wp.int32]`` (world_count,), written. num_levels: L >= 1. num_counts: K >= 1. mask: optional
-    int32 (world_count,); 0 = untouched.
+    ``wp.array[wp.int32]`` (world_count,), written. num_levels: L >= 1. num_counts: K >= 1. per_world: bool.
+    mask: optional int32 (world_count,); 0 = untouched.
     """
     (world_count,) = check_array("level", level, wp.int32, (None,))
     device = level.device
@@ -80,13 +89,15 @@ def choose_stair_lanes(
     for name, value in (("num_levels", num_levels), ("num_counts", num_counts)):
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
             raise ValueError(f"{name}: must be an int >= 1, got {value!r}")
+    if not isinstance(per_world, bool):
+        raise ValueError(f"per_world: must be a bool, got {per_world!r}")
     check_mask(mask, world_count, device)
     if world_count == 0:
         return
     wp.launch(
         choose_stair_lanes_kernel,
         dim=world_count,
-        inputs=[level, seed, num_levels, num_counts, mask],
+        inputs=[level, seed, num_levels, num_counts, int(per_world), mask],
         outputs=[lane],
         device=device,
     )

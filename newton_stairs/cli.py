@@ -534,6 +534,7 @@ def _sweep(
     command_frame: str,
     heading_stiffness: float,
     train_num_steps: tuple[int, ...] | None,
+    train_num_steps_per_world: bool,
     algo_cfg: AlgoCfg,
 ) -> int:
     from newton_stairs.experiments import SweepCfg, sweep_perception
@@ -561,6 +562,7 @@ def _sweep(
         command_frame=command_frame,
         heading_stiffness=heading_stiffness,
         train_num_steps=train_num_steps,
+        train_num_steps_per_world=train_num_steps_per_world,
     )
     return sweep_perception(cfg)
 
@@ -593,6 +595,9 @@ _SWEEP_ARGS = """
         train_num_steps: Risers of each training staircase; default the preset's 5. 1 trains on single steps,
             the layout of the max-step measurement (the cost of transport and the trace keep 5 risers); several
             counts (1 2 5) are drawn anew at each world's reset.
+        train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
+            (world index mod the number of counts), so the terrain curriculum moves each count's worlds on
+            their own.
         algo_cfg: PPO settings of the training runs; the seed's symmetry (mirror) loss is on
             (--algo-cfg.no-symmetry turns it off).
 """
@@ -621,6 +626,7 @@ def sweep_perception_cmd(
     command_frame: Literal["base", "world"] = "world",
     heading_stiffness: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
+    train_num_steps_per_world: bool = False,
     algo_cfg: AlgoCfg = BIPED_ALGO,
 ) -> int:
     """Per height-scan length P_x: trains biped-stairs (PPO), then its max single step, cost of transport and
@@ -656,6 +662,7 @@ def reproduce_prior_knowledge_cmd(
     command_frame: Literal["base", "world"] = "world",
     heading_stiffness: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
+    train_num_steps_per_world: bool = False,
     algo_cfg: AlgoCfg = BIPED_ALGO,
 ) -> int:
     """The prior-knowledge seed's comparison: the biped without the height scan (P_x = 0) and with the

@@ -136,6 +136,11 @@ class TerrainCfg:
     num_steps_choices: tuple[int, ...] = ()
     """Riser counts a world draws from, uniformly, at each reset (e.g. (1, 2, 5): single steps and staircases
     mixed at every level); overrides num_steps. The curriculum moves the level; the count is drawn anew."""
+    num_steps_per_world: bool = False
+    """With num_steps_choices: each world keeps one riser count for the whole run (world index mod the number of
+    counts, as legged_gym's terrain types keep a column of worlds each), so the curriculum moves each count's
+    worlds on their own; False draws the count anew at every reset, under the level of whichever count the
+    world drew before."""
     approach_length: float = 1.5
     """Flat ground from the spawn point to the first riser [m] (a multiple of cell_size)."""
     top_length: float = 2.0
@@ -184,6 +189,11 @@ class TerrainCfg:
             len(set(self.num_steps_choices)) == len(self.num_steps_choices),
             "terrain.num_steps_choices",
             f"must not repeat a count, got {self.num_steps_choices}",
+        )
+        check(
+            not self.num_steps_per_world or len(self.num_steps_choices) > 1,
+            "terrain.num_steps_per_world",
+            f"needs two or more terrain.num_steps_choices, e.g. (1, 2, 5), got {self.num_steps_choices}",
         )
         check(
             0 <= self.init_level_max < self.level_count,

@@ -303,6 +303,7 @@ def eval_env_cfg(task_cfg: EnvCfg, cfg: EvalCfg) -> EnvCfg:
         tread_range=(cfg.tread_depth, cfg.tread_depth),
         num_steps=cfg.num_steps if cfg.num_steps is not None else t.num_steps,
         num_steps_choices=(),  # one fixed staircase per height (a run trained on mixed counts: the preset's)
+        num_steps_per_world=False,
         curriculum=False,
         init_level_max=0,
         wall_height=t.wall_height if cfg.wall_height is None else cfg.wall_height,

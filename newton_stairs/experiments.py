@@ -438,6 +438,9 @@ class SweepCfg:
     None: the preset's five. (1,) trains on single steps, the layout the max-step measurement probes; several
     counts, e.g. (1, 2, 5), are drawn anew at each world's reset (``TerrainCfg.num_steps_choices``). The cost of
     transport and the trace keep the preset's staircase."""
+    train_num_steps_per_world: bool = False
+    """With several train_num_steps: each world keeps one count for the run (``TerrainCfg.num_steps_per_world``),
+    so the terrain curriculum moves each count's worlds on their own."""
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
@@ -446,6 +449,11 @@ class SweepCfg:
             counts is None or (len(counts) > 0 and all(c >= 1 for c in counts) and len(set(counts)) == len(counts)),
             "train_num_steps",
             f"must be riser counts >= 1 without repeats (None: the preset's), got {counts}",
+        )
+        check(
+            not self.train_num_steps_per_world or (counts is not None and len(counts) > 1),
+            "train_num_steps_per_world",
+            f"needs two or more --train-num-steps, e.g. 1 2 5, got {counts}",
         )
         check(
             math.isfinite(self.heading_stiffness) and self.heading_stiffness >= 0,
@@ -553,6 +561,8 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         if cfg.train_num_steps is not None:
             counts = cfg.train_num_steps
             steps = {"num_steps": counts[0]} if len(counts) == 1 else {"num_steps_choices": tuple(counts)}
+            if cfg.train_num_steps_per_world:
+                steps["num_steps_per_world"] = True
             terrain = dataclasses.replace(env_cfg.terrain, **steps)
             env_cfg = with_long_landing(dataclasses.replace(env_cfg, terrain=terrain))
         train_cfg = TrainCfg(
@@ -591,6 +601,7 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         # (one count as a number, as before several could be given)
         counts = cfg.train_num_steps
         common |= {} if counts is None else {"train_num_steps": counts[0] if len(counts) == 1 else list(counts)}
+        common |= {"train_num_steps_per_world": True} if cfg.train_num_steps_per_world else {}
 
         def measure(spec=spec):
             if cfg.search == "bisect":

@@ -101,6 +101,8 @@ def test_terrain_ranges_use_the_shared_bounds():
         ({"num_steps_choices": (1, 0)}, "terrain.num_steps_choices"),
         ({"num_steps_choices": (2, 2)}, "terrain.num_steps_choices"),
         ({"num_steps_choices": (1.5,)}, "terrain.num_steps_choices"),
+        ({"num_steps_per_world": True}, "terrain.num_steps_per_world"),  # no counts to give the worlds
+        ({"num_steps_per_world": True, "num_steps_choices": (2,)}, "terrain.num_steps_per_world"),
     ]:
         with pytest.raises(ConfigError) as err:
             TerrainCfg(**kwargs)

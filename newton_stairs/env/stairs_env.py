@@ -518,7 +518,7 @@ class StairsEnv(VecEnv):
         if self.num_counts > 1:
             stairs_layout.choose_stair_lanes(
                 self.level, self.seed, self.lane, num_levels=self.num_levels, num_counts=self.num_counts,
-                mask=self.reset_mask,
+                per_world=cfg.terrain.num_steps_per_world, mask=self.reset_mask,
             )  # fmt: skip
         stairs_layout.apply_stair_levels(
             self.lane, self.level_box_pose, self.level_box_scale, self.box_shape, self.level_grid_offset,

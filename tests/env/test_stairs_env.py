@@ -228,6 +228,27 @@ def test_mixed_riser_counts_give_each_world_its_own_staircase():
     assert (env.lane.numpy() != lane).any() and (env.lane.numpy() % 2 == level).all()
 
 
+def test_riser_counts_per_world_stay_with_their_worlds():
+    """num_steps_per_world: world w keeps count (1, 3)[w mod 2] at every reset, its boxes that count's layout;
+    the level still picks the height."""
+    terrain = TerrainCfg(
+        riser_heights=(0.05, 0.10), num_steps_choices=(1, 3), num_steps_per_world=True, init_level_max=1,
+        curriculum=False,
+    )  # fmt: skip
+    env = make(num_envs=6, terrain=terrain)
+    t = env.terrain
+    for seed in (env.cfg.seed, env.cfg.seed + 100):
+        env.reset(seed=seed)
+        lane, level = env.lane.numpy().copy(), env.level.numpy().copy()
+        np.testing.assert_array_equal(lane % 2, level)
+        np.testing.assert_array_equal(t.lane_num_steps[lane], np.where(np.arange(6) % 2 == 0, 1, 3))
+        transform, box_shape = env.scene.model.shape_transform.numpy(), env.box_shape.numpy()
+        for w in range(env.num_envs):
+            np.testing.assert_allclose(
+                transform[box_shape[w], :3], [c for c, _ in t.lane_boxes(int(lane[w]))], atol=1e-6
+            )
+
+
 @pytest.mark.parametrize("wall_height", [0.0, 0.5])
 def test_side_walls_stop_a_robot_leaving_the_stairs_lane(wall_height):
     # a robot shoved sideways towards the stairs' side: with walls it stays in the lane, without it leaves

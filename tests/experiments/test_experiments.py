@@ -206,12 +206,17 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     ("counts", "num_steps", "choices", "key", "symmetry"),
-    [(["1"], 1, [], 1, []), (["1", "3"], 5, [1, 3], [1, 3], ["--algo-cfg.no-symmetry"])],
+    [
+        (["1"], 1, [], 1, []),
+        (["1", "3"], 5, [1, 3], [1, 3], ["--algo-cfg.no-symmetry"]),
+        (["1", "3", "--train-num-steps-per-world"], 5, [1, 3], [1, 3], []),
+    ],
 )
 def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys, counts, num_steps, choices, key,
                                                             symmetry):  # fmt: skip
     """--command-frame base --heading-stiffness 0.5 trains and probes in the base frame with the heading hold,
-    --train-num-steps 1 trains on single steps (1 3: one or three risers, drawn at each reset), with the seed's
+    --train-num-steps 1 trains on single steps (1 3: one or three risers, drawn at each reset, or kept per world
+    with --train-num-steps-per-world), with the seed's
     symmetry loss unless --algo-cfg.no-symmetry; the other frame without them measures again (its probes
     observe the command differently), while the finished training stays; the results of a sweep without the
     heading hold or the training riser count carry no key of them."""
@@ -226,9 +231,12 @@ def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys, co
     # riser + 1 m
     terrain = run["env"]["terrain"]
     assert (terrain["num_steps"], terrain["num_steps_choices"], terrain["top_length"]) == (num_steps, choices, 29.5)
+    per_world = "--train-num-steps-per-world" in counts
+    assert terrain["num_steps_per_world"] == per_world
     measured = json.loads((tmp_path / "report" / "px0.75.json").read_text())
     assert (measured["command_frame"], measured["heading_stiffness"]) == ("base", 0.5)
     assert measured["train_num_steps"] == key
+    assert measured.get("train_num_steps_per_world", False) == per_world  # keyed only when on
     # keyed by the top landing it ran on (0.2 s episodes: the 2 m minimum), so one of the old landing is stale
     cot = json.loads((tmp_path / "report" / "px0.75_cot.json").read_text())
     assert measured["top_length"] == cot["top_length"] == 2.0
@@ -268,6 +276,10 @@ def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
         (["reproduce", "prior-knowledge", "--heading-stiffness", "-1"], "--heading-stiffness"),
         (["sweep", "perception", "--train-num-steps", "0"], "--train-num-steps"),
         (["sweep", "perception", "--train-num-steps", "2", "2"], "--train-num-steps"),
+        (
+            ["sweep", "perception", "--train-num-steps", "1", "--train-num-steps-per-world"],
+            "--train-num-steps-per-world",
+        ),
     ],
 )
 def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):

@@ -188,7 +188,7 @@ def test_launcher_validation(device):
         apply_stair_levels(**args, mask=wp.zeros(6, dtype=wp.int32, device=device))
 
 
-def run_lanes(level, seed, device, num_counts, mask=None, fill=-1):
+def run_lanes(level, seed, device, num_counts, mask=None, fill=-1, per_world=False):
     lane = wp.array(np.full(level.shape[0], fill, np.int32), dtype=wp.int32, device=device)
     choose_stair_lanes(
         wp.array(level, dtype=wp.int32, device=device),
@@ -196,6 +196,7 @@ def run_lanes(level, seed, device, num_counts, mask=None, fill=-1):
         lane,
         num_levels=LEVEL_COUNT,
         num_counts=num_counts,
+        per_world=per_world,
         mask=None if mask is None else wp.array(mask, dtype=wp.int32, device=device),
     )
     return lane.numpy()
@@ -211,6 +212,19 @@ def test_lanes_match_reference(device, world_count, num_counts):
     count = warp_randi(seed, worlds * STREAM_COUNT + STREAM_TERRAIN_LANE, num_counts) if num_counts > 1 else 0
     expected = count * LEVEL_COUNT + np.clip(level, 0, LEVEL_COUNT - 1)
     np.testing.assert_array_equal(run_lanes(level, seed, device, num_counts), expected)
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+@pytest.mark.parametrize("num_counts", [1, 3])
+def test_per_world_lanes_keep_each_worlds_count_at_every_seed(device, world_count, num_counts):
+    rng = np.random.default_rng(world_count + num_counts)
+    level = rng.integers(-2, LEVEL_COUNT + 2, world_count).astype(np.int32)  # out of range: clamped
+    expected = (np.arange(world_count) % num_counts) * LEVEL_COUNT + np.clip(level, 0, LEVEL_COUNT - 1)
+    for seed in (12345, 7):  # no draw: the seed changes nothing
+        np.testing.assert_array_equal(run_lanes(level, seed, device, num_counts, per_world=True), expected)
+    mask = (np.arange(world_count) % 2).astype(np.int32)
+    lane = run_lanes(level, 3, device, num_counts, mask=mask, fill=-1, per_world=True)
+    np.testing.assert_array_equal(lane, np.where(mask == 1, expected, -1))  # unmasked worlds untouched
 
 
 def test_one_count_gives_the_level_and_three_counts_are_drawn_evenly(device):
@@ -245,6 +259,7 @@ def test_lane_launcher_validation(device):
         ({}, {"num_levels": 0}, "^num_levels: must be an int >= 1, got 0"),
         ({}, {"num_counts": 1.5}, "^num_counts: must be an int >= 1, got 1.5"),
         ({}, {"num_counts": True}, "^num_counts: must be an int >= 1, got True"),
+        ({}, {"per_world": 1}, "^per_world: must be a bool, got 1"),
     ]
     for arrays, sizes, pattern in cases:
         with pytest.raises(ValueError, match=pattern):
