@@ -271,6 +271,24 @@ def test_eval_terrain_keeps_the_tasks_walls_unless_told():
     assert "wall_0" not in StairTerrain(opened.terrain).box_names
 
 
+@pytest.mark.parametrize("per_world", [False, True])
+def test_eval_of_a_run_trained_on_mixed_riser_counts_uses_one_fixed_staircase(per_world):
+    """A run trained on riser counts (1, 2, 5), drawn at each reset or kept per world, is evaluated on the
+    preset's five risers (or --num-steps) at every height, in every world."""
+    from newton_stairs.config import biped_stairs
+    from newton_stairs.evaluation import eval_env_cfg
+    from newton_stairs.terrain import StairTerrain
+
+    task = biped_stairs()
+    mixed = dataclasses.replace(
+        task, terrain=dataclasses.replace(task.terrain, num_steps_choices=(1, 2, 5), num_steps_per_world=per_world)
+    )
+    for num_steps, risers in ((None, task.terrain.num_steps), (1, 1)):
+        terrain = eval_env_cfg(mixed, EvalCfg(riser_heights=(0.05, 0.15), num_steps=num_steps)).terrain
+        assert terrain.step_counts == (risers,) and not terrain.num_steps_per_world
+        assert {p.num_steps for p in StairTerrain(terrain).levels} == {risers}
+
+
 @pytest.mark.parametrize("num_steps", [None, 1])
 def test_eval_landing_lasts_the_episode_at_the_fastest_command(num_steps):
     """Default: where a robot that walks at the fastest command from the spawn is when the episode ends (1 m/s
