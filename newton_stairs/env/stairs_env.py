@@ -347,17 +347,26 @@ class StairsEnv(VecEnv):
     def restore_curricula(self, state: dict) -> str:
         """Continues the curricula of ``state`` (:meth:`curriculum_state` of the run being resumed) and resets
         every world onto them; returns a one-line account. Only the curricula this env's config turns on are
-        restored. A saved run with another world count gives each world a level drawn from the saved ones;
-        levels past this terrain's top are clamped to it; the command range is kept inside the config's
-        initial range and its curriculum limit."""
+        restored. A saved run with another world count gives each world a level drawn from the saved ones
+        (with ``terrain.num_steps_per_world``, from the saved worlds of its own riser count, the same index mod
+        the number of counts); levels past this terrain's top are clamped to it; the command range is kept
+        inside the config's initial range and its curriculum limit."""
         cfg, parts = self.cfg, []
         levels = None
         saved_levels = np.asarray(state.get("terrain_levels", []), dtype=np.int64)
         if cfg.terrain.curriculum and saved_levels.size:
             levels, note = saved_levels, ""
             if saved_levels.size != self.num_envs:
-                pick = np.random.default_rng(cfg.seed).integers(0, saved_levels.size, self.num_envs)
-                levels, note = saved_levels[pick], f", drawn from the saved run's {saved_levels.size} worlds"
+                rng, k = np.random.default_rng(cfg.seed), self.num_counts
+                note = f", drawn from the saved run's {saved_levels.size} worlds"
+                if cfg.terrain.num_steps_per_world and saved_levels.size >= k:
+                    levels = np.empty(self.num_envs, np.int64)  # world w keeps count w mod k: its group's levels
+                    for group in range(k):
+                        pool = saved_levels[group::k]
+                        levels[group::k] = pool[rng.integers(0, pool.size, levels[group::k].size)]
+                    note += " per riser count"
+                else:
+                    levels = saved_levels[rng.integers(0, saved_levels.size, self.num_envs)]
             levels = np.clip(levels, 0, self.num_levels - 1).astype(np.int32)
             parts.append(f"terrain level mean {levels.mean():.2f} (top {self.num_levels - 1}){note}")
         c = cfg.commands

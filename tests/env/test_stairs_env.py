@@ -313,6 +313,14 @@ def test_a_resumed_env_goes_on_with_the_saved_curricula():
     fewer = make(num_envs=2, **both_on)
     note = fewer.restore_curricula(state)
     assert set(fewer.level.numpy().tolist()) <= {1, 2, 3, 4} and "drawn from the saved run's 4 worlds" in note
+    # riser counts kept per world (1, 3: even worlds one riser, odd three): each world draws from the saved levels
+    # of its own count (saved even worlds 1, 2; odd 4, 5)
+    per_world = TerrainCfg(init_level_max=0, num_steps_choices=(1, 3), num_steps_per_world=True)
+    more = make(num_envs=6, commands=commands, terrain=per_world)
+    note = more.restore_curricula({**state, "terrain_levels": [1, 4, 2, 5]})
+    level = more.level.numpy()
+    assert set(level[0::2].tolist()) <= {1, 2} and set(level[1::2].tolist()) <= {4, 5}, level
+    assert "drawn from the saved run's 4 worlds per riser count" in note
 
     off = make(num_envs=4, terrain=TerrainCfg(init_level_max=0, curriculum=False))
     note = off.restore_curricula(state)
