@@ -15,6 +15,7 @@ CHECKPOINTS = [
     ),
     ("drawn at each reset, it. 6394", "checkpoints/px0.75-drawn/model_6394.pt"),
     ("kept per world, it. 5994", "checkpoints/px0.75-per-world/model_5994.pt"),
+    ("kept per world, seed 1, it. 5993", "checkpoints/px0.75-per-world-seed1/model_5993.pt"),
 ]
 
 print("| checkpoint | worlds | mean level | worlds at level 0, 1, ..., 9 | share on risers >= 0.15 m |")

@@ -19,6 +19,8 @@ ROWS = [
     (Path("eval_pw_it5600"), Path("eval5_pw_it5600"), "scan, drawn 1600 + per world 400 it. (it. 5600)"),
     (Path("eval_pw_it5994"), Path("eval5_pw_it5994"), "scan, drawn 1600 + per world 800 it. (it. 5994)"),
     (Path("eval_pw_it6393"), Path("eval5_pw_it6393"), "scan, drawn 1600 + per world 1200 it. (it. 6393)"),
+    (Path("eval_pws1_it5800"), None, "scan, drawn 1600 + per world 600 it., seed 1 (it. 5800)"),
+    (Path("eval_pws1_it5993"), Path("eval5_pws1_it5993"), "scan, drawn 1600 + per world 800 it., seed 1 (it. 5993)"),
     (SINGLE / "eval_px0_it2798", None, "blind, start: single steps (it. 2798, the 12-17 pilot)"),
     (Path("eval_blind_it3350"), Path("eval5_blind_it3350"), "blind, drawn 552 it. (it. 3350)"),
 ]
