@@ -455,6 +455,10 @@ def reproduce_contact_guided_cmd(
     teacher_iterations: int | None = None,
     save_interval: int = 100,
     jobs: int = 1,
+    command_frame: Literal["base", "world"] = "world",
+    heading_stiffness: float = 0.0,
+    train_num_steps: tuple[int, ...] | None = None,
+    train_num_steps_per_world: bool = False,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """Teacher -> ppo, ppo-bc, gated-ppo-bc students per seed -> eval of the students into <root>/eval.
@@ -478,6 +482,15 @@ def reproduce_contact_guided_cmd(
         save_interval: Iterations between checkpoints.
         jobs: Training runs at once, each its own process on the device (output in <run>/stage.log): the PPO
             students beside the teacher, the BC students once it is final. 1: one after the other.
+        command_frame: Frame of the velocity command every training run tracks: world (the stairs' +x) or base,
+            to continue a run trained before the world frame existed (the 12-16b teacher) in its frame.
+        heading_stiffness: Heading hold [1/s] of every training run: each control step the yaw-rate command
+            becomes clip(k * heading error to the stairs' +x, +-1 rad/s) (legged_gym uses 0.5); 0: off.
+        train_num_steps: Risers of every training staircase, teacher and students alike; default the preset's 5.
+            Several counts (1 2 5) are drawn anew at each world's reset. The evaluation keeps five risers.
+        train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
+            (world index mod the number of counts), so the terrain curriculum moves each count's worlds on
+            their own.
     """
     from newton_stairs.experiments import ReproduceCfg, reproduce_contact_guided
 
@@ -496,6 +509,10 @@ def reproduce_contact_guided_cmd(
         algo_cfg=algo_cfg,
         eval=eval_cfg,
         jobs=jobs,
+        command_frame=command_frame,
+        heading_stiffness=heading_stiffness,
+        train_num_steps=train_num_steps,
+        train_num_steps_per_world=train_num_steps_per_world,
     )
     return reproduce_contact_guided(cfg)
 

@@ -251,6 +251,59 @@ def _train_process(cfg: TrainCfg, env_cfg: EnvCfg | None, log: str) -> None:
 
 
 # =================================================================================================
+# the training variant: how a pipeline's runs differ from their task preset (both seeds' pipelines)
+# =================================================================================================
+
+
+def check_training_variant(
+    command_frame: str, heading_stiffness: float, train_num_steps: tuple[int, ...] | None, per_world: bool
+) -> None:
+    """The pipelines' --command-frame, --heading-stiffness, --train-num-steps and --train-num-steps-per-world;
+    a ConfigError names the flag."""
+    check(
+        train_num_steps is None
+        or (
+            len(train_num_steps) > 0
+            and all(c >= 1 for c in train_num_steps)
+            and len(set(train_num_steps)) == len(train_num_steps)
+        ),
+        "train_num_steps",
+        f"must be riser counts >= 1 without repeats (None: the preset's), got {train_num_steps}",
+    )
+    check(
+        not per_world or (train_num_steps is not None and len(train_num_steps) > 1),
+        "train_num_steps_per_world",
+        f"needs two or more --train-num-steps, e.g. 1 2 5, got {train_num_steps}",
+    )
+    check(
+        math.isfinite(heading_stiffness) and heading_stiffness >= 0,
+        "heading_stiffness",
+        f"must be >= 0 (0: off), got {heading_stiffness}",
+    )
+    check(command_frame in ("base", "world"), "command_frame", f"must be 'base' or 'world', got {command_frame!r}")
+
+
+def with_commands(env_cfg: EnvCfg, command_frame: str, heading_stiffness: float) -> EnvCfg:
+    """``env_cfg`` tracking its velocity command in ``command_frame``, with the heading hold (0: off)."""
+    commands = dataclasses.replace(env_cfg.commands, frame=command_frame, heading_stiffness=heading_stiffness)
+    return dataclasses.replace(env_cfg, commands=commands)
+
+
+def with_training_stairs(env_cfg: EnvCfg, train_num_steps: tuple[int, ...] | None, per_world: bool) -> EnvCfg:
+    """``env_cfg`` on training staircases of ``train_num_steps`` risers (None: unchanged): one count, or several
+    drawn at each reset (``TerrainCfg.num_steps_choices``) or kept per world (``per_world``); the top landing
+    lengthened to last the episode."""
+    if train_num_steps is None:
+        return env_cfg
+    counts = tuple(train_num_steps)
+    steps = {"num_steps": counts[0]} if len(counts) == 1 else {"num_steps_choices": counts}
+    if per_world:
+        steps["num_steps_per_world"] = True
+    terrain = dataclasses.replace(env_cfg.terrain, **steps)
+    return with_long_landing(dataclasses.replace(env_cfg, terrain=terrain))
+
+
+# =================================================================================================
 # contact-guided seed
 # =================================================================================================
 
@@ -274,9 +327,24 @@ class ReproduceCfg:
     eval: EvalCfg = field(default_factory=EvalCfg)
     jobs: int = 1
     """Training runs at once, each in its own process (1: one after the other in this process)."""
+    command_frame: Literal["base", "world"] = "world"
+    """Frame of the velocity command every training run tracks (``CommandCfg.frame``): "world" (the preset's)
+    or "base", to continue runs trained before the world frame existed (the 12-16b teacher) in their frame."""
+    heading_stiffness: float = 0.0
+    """[1/s] Heading hold of every training run's yaw-rate command (``CommandCfg.heading_stiffness``); 0: off
+    (the preset's). A run's evaluation takes it, and the frame, from the run's config.json."""
+    train_num_steps: tuple[int, ...] | None = None
+    """Risers of every training run's staircase, teacher and students alike (``TerrainCfg.num_steps``), the
+    landing lengthened to last the episode; None: the preset's five. Several counts, e.g. (1, 2, 5), are drawn
+    at each reset (``TerrainCfg.num_steps_choices``). The evaluation keeps its own staircase."""
+    train_num_steps_per_world: bool = False
+    """With several train_num_steps: each world keeps one count for the run (``TerrainCfg.num_steps_per_world``)."""
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
+        check_training_variant(
+            self.command_frame, self.heading_stiffness, self.train_num_steps, self.train_num_steps_per_world
+        )
         check(
             self.teacher_iterations is None or self.teacher_iterations > 0,
             "teacher_iterations",
@@ -312,7 +380,7 @@ def reproduce_contact_guided(cfg: ReproduceCfg, progress: Callable[[str], None] 
         run_dir=root / "teacher",
         **(common | {"max_iterations": teacher_iterations}),
     )
-    stages = [TrainStage("teacher", teacher_cfg)]
+    stages = [TrainStage("teacher", teacher_cfg, _variant_env(cfg, teacher_cfg.env_task, cfg.teacher_seed))]
     for seed in cfg.seeds:
         for algo in STUDENT_ALGOS:
             fields = common | {
@@ -321,11 +389,12 @@ def reproduce_contact_guided(cfg: ReproduceCfg, progress: Callable[[str], None] 
                 "seed": seed,
                 "run_dir": root / algo / f"seed{seed}",
             }
+            env_cfg = _variant_env(cfg, "wheeled-stairs", seed)
             if algo == "ppo":
-                stages.append(TrainStage(f"{algo}/seed{seed}", TrainCfg(**fields)))
+                stages.append(TrainStage(f"{algo}/seed{seed}", TrainCfg(**fields), env_cfg))
             else:
                 student = functools.partial(_student_cfg, fields)
-                stages.append(TrainStage(f"{algo}/seed{seed}", student, teacher_from="teacher"))
+                stages.append(TrainStage(f"{algo}/seed{seed}", student, env_cfg, teacher_from="teacher"))
     finals = run_train_stages(stages, budget, progress, cfg.jobs)
     students = [(name, final) for name, final in finals.items() if name != "teacher" and final is not None]
     if budget.deferred:
@@ -364,6 +433,16 @@ def _gates_finished(report: Path, traced: Sequence[tuple[str, Path]], height: fl
     wanted = {name: str(path) for name, path in traced}
     got = {name: t.get("checkpoint") for name, t in traces.items()}
     return got == wanted and all(t["riser_height"] == height for t in traces.values())
+
+
+def _variant_env(cfg: ReproduceCfg, task: str, seed: int) -> EnvCfg | None:
+    """The env of a run of ``task`` under the pipeline's training variant; None (the task preset's, as the
+    runner builds it) when the variant is the default, so such runs stay as they were before it existed."""
+    if (cfg.command_frame, cfg.heading_stiffness, cfg.train_num_steps) == ("world", 0.0, None):
+        return None
+    env_cfg = dataclasses.replace(TASKS[task](), num_envs=cfg.num_envs, seed=seed)
+    env_cfg = with_commands(env_cfg, cfg.command_frame, cfg.heading_stiffness)
+    return with_training_stairs(env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world)
 
 
 def _student_cfg(fields: dict, teacher: Path) -> TrainCfg:
@@ -444,26 +523,8 @@ class SweepCfg:
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
-        counts = self.train_num_steps
-        check(
-            counts is None or (len(counts) > 0 and all(c >= 1 for c in counts) and len(set(counts)) == len(counts)),
-            "train_num_steps",
-            f"must be riser counts >= 1 without repeats (None: the preset's), got {counts}",
-        )
-        check(
-            not self.train_num_steps_per_world or (counts is not None and len(counts) > 1),
-            "train_num_steps_per_world",
-            f"needs two or more --train-num-steps, e.g. 1 2 5, got {counts}",
-        )
-        check(
-            math.isfinite(self.heading_stiffness) and self.heading_stiffness >= 0,
-            "heading_stiffness",
-            f"must be >= 0 (0: off), got {self.heading_stiffness}",
-        )
-        check(
-            self.command_frame in ("base", "world"),
-            "command_frame",
-            f"must be 'base' or 'world', got {self.command_frame!r}",
+        check_training_variant(
+            self.command_frame, self.heading_stiffness, self.train_num_steps, self.train_num_steps_per_world
         )
         check(len(self.px) > 0, "px", "needs at least one P_x")
         check(len(set(self.px)) == len(self.px), "px", f"must not repeat a value, got {self.px}")
@@ -550,21 +611,11 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
     stairs = dataclasses.replace(e, riser_heights=tuple(cfg.cot_heights))  # the cost of transport's
 
     def task(px: float) -> EnvCfg:  # the biped of one P_x, in training and in its probes
-        preset = biped_stairs(height_scan_px=px)
-        commands = dataclasses.replace(
-            preset.commands, frame=cfg.command_frame, heading_stiffness=cfg.heading_stiffness
-        )
-        return dataclasses.replace(preset, commands=commands)
+        return with_commands(biped_stairs(height_scan_px=px), cfg.command_frame, cfg.heading_stiffness)
 
     def train(px: float) -> TrainStage:
         env_cfg = dataclasses.replace(task(px), num_envs=cfg.num_envs, seed=cfg.seed)
-        if cfg.train_num_steps is not None:
-            counts = cfg.train_num_steps
-            steps = {"num_steps": counts[0]} if len(counts) == 1 else {"num_steps_choices": tuple(counts)}
-            if cfg.train_num_steps_per_world:
-                steps["num_steps_per_world"] = True
-            terrain = dataclasses.replace(env_cfg.terrain, **steps)
-            env_cfg = with_long_landing(dataclasses.replace(env_cfg, terrain=terrain))
+        env_cfg = with_training_stairs(env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world)
         train_cfg = TrainCfg(
             task="biped-stairs",
             algo="ppo",

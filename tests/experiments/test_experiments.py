@@ -58,6 +58,34 @@ def test_reproduce_runs_every_stage_and_writes_the_report(reproduced):
     assert {name: t["checkpoint"] for name, t in traces.items()} == {r["name"]: r["checkpoint"] for r in results}
     assert all(t["riser_height"] == 0.1 for t in traces.values())
     assert (root / "gated-ppo-bc" / "seed0" / "model_0.pt").is_file()
+    # without the training-variant flags every run trains on its preset's env (world frame, five risers)
+    teacher = json.loads((root / "teacher" / "config.json").read_text())["env"]
+    assert (teacher["commands"]["frame"], teacher["commands"]["heading_stiffness"]) == ("world", 0.0)
+    assert (teacher["terrain"]["num_steps"], teacher["terrain"]["num_steps_choices"]) == (5, [])
+
+
+def test_reproduce_training_variant_reaches_every_run(tmp_path, capsys):
+    """--command-frame base --heading-stiffness 0.5 --train-num-steps 1 3 --train-num-steps-per-world train the
+    teacher and every student in the base frame with the heading hold, on one or three risers kept per world,
+    the landing long enough for a 20 s episode at 1 m/s (20 m - 1.5 m to the riser + 1 m); the students' teacher
+    reads its command in the base frame too; the evaluation keeps its five-riser staircase."""
+    argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--riser-heights", "0.05"]
+    flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", "1", "3"]
+    assert main([*argv, *TINY, *flags, "--train-num-steps-per-world"]) == 0
+    assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "ran")
+    for run in ("teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0"):
+        env = json.loads((tmp_path / run / "config.json").read_text())["env"]
+        assert (env["commands"]["frame"], env["commands"]["heading_stiffness"]) == ("base", 0.5), run
+        terrain = env["terrain"]
+        assert (terrain["num_steps_choices"], terrain["num_steps_per_world"], terrain["top_length"]) == (
+            [1, 3],
+            True,
+            19.5,
+        ), run
+        assert env["hold_wheels"] == (run == "teacher")
+        assert env["teacher_command_frame"] == (None if run in ("teacher", "ppo/seed0") else "base"), run
+    results = json.loads((tmp_path / "eval" / "eval.json").read_text())["results"]
+    assert all(r["settings"]["num_steps"] == 5 for r in results)
 
 
 def test_second_invocation_skips_every_stage(reproduced):
@@ -280,6 +308,9 @@ def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
             ["sweep", "perception", "--train-num-steps", "1", "--train-num-steps-per-world"],
             "--train-num-steps-per-world",
         ),
+        (["reproduce", "contact-guided", "--heading-stiffness", "nan"], "--heading-stiffness"),
+        (["reproduce", "contact-guided", "--train-num-steps", "1", "0"], "--train-num-steps"),
+        (["reproduce", "contact-guided", "--train-num-steps-per-world"], "--train-num-steps-per-world"),
     ],
 )
 def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):
