@@ -123,6 +123,10 @@ def train_cmd(
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
     distributed: bool = False,
     nproc_per_node: int | None = None,
+    command_frame: Literal["base", "world"] | None = None,
+    heading_stiffness: float | None = None,
+    train_num_steps: tuple[int, ...] | None = None,
+    train_num_steps_per_world: bool = False,
 ) -> int:
     """Trains a policy with rsl-rl (PPO, the wheels-held teacher, uniform or contact-gated PPO-BC).
 
@@ -144,8 +148,18 @@ def train_cmd(
         save_interval: Iterations between checkpoints.
         distributed: Relaunch under torchrun (one process per GPU, or --nproc-per-node).
         nproc_per_node: Processes of --distributed; default: the visible GPUs.
+        command_frame: Frame of the velocity command: world (the stairs' +x) or base; default the task's
+            (world). base continues a run trained before the world frame existed in its frame.
+        heading_stiffness: Heading hold [1/s]: each control step the yaw-rate command becomes clip(k * heading
+            error to the stairs' +x, +-1 rad/s) (legged_gym uses 0.5); default the task's (0: off).
+        train_num_steps: Risers of the training staircase; default the task's 5. 1 trains on single steps;
+            several counts (1 2 5) are drawn anew at each world's reset.
+        train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
+            (world index mod the number of counts), so the terrain curriculum moves each count's worlds on
+            their own.
     """
-    from newton_stairs.runner import TrainCfg, distributed_context, train
+    from newton_stairs.experiments import check_training_variant, with_commands, with_training_stairs
+    from newton_stairs.runner import TrainCfg, distributed_context, env_cfg_for, train
 
     if distributed and distributed_context() is None:
         return _torchrun(nproc_per_node)
@@ -164,7 +178,15 @@ def train_cmd(
         algo_cfg=algo_cfg,
         **sizes,
     )
-    run = train(cfg)
+    env_cfg = None  # the task's preset, unless a training-variant flag changes it
+    if (command_frame, heading_stiffness, train_num_steps) != (None, None, None) or train_num_steps_per_world:
+        env_cfg = env_cfg_for(cfg)
+        frame = env_cfg.commands.frame if command_frame is None else command_frame
+        stiffness = env_cfg.commands.heading_stiffness if heading_stiffness is None else heading_stiffness
+        check_training_variant(frame, stiffness, train_num_steps, train_num_steps_per_world)
+        env_cfg = with_commands(env_cfg, frame, stiffness)
+        env_cfg = with_training_stairs(env_cfg, train_num_steps, train_num_steps_per_world)
+    run = train(cfg, env_cfg=env_cfg)
     print(f"run folder: {run}")
     return 0
 

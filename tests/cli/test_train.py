@@ -26,8 +26,32 @@ def test_teacher_train_writes_checkpoints_and_config(teacher_run):
     config = json.loads((teacher_run / "config.json").read_text())
     assert config["train"]["algo"] == "teacher" and config["env"]["task"] == "wheeled-stairs-teacher"
     assert config["env"]["hold_wheels"] is True
+    # no training-variant flag: the task's preset (world frame, no heading hold, five risers)
+    commands, terrain = config["env"]["commands"], config["env"]["terrain"]
+    assert (commands["frame"], commands["heading_stiffness"], terrain["num_steps"]) == ("world", 0.0, 5)
     saved = torch.load(teacher_run / "model_1.pt", weights_only=False)
     assert saved["iter"] == 1
+
+
+def test_training_variant_flags_reach_the_run(tmp_path):
+    """--command-frame base --heading-stiffness 0.5 --train-num-steps 1 2 --train-num-steps-per-world: the run
+    trains in the base frame with the heading hold, on one or two risers kept per world, on a landing that lasts
+    a 20 s episode at 1 m/s (20 m - 1.5 m to the riser + 1 m); --train-num-steps 1 alone keeps the task's
+    commands."""
+    run = tmp_path / "teacher"
+    flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", "1", "2"]
+    assert (
+        main(["train", "--algo", "teacher", "--run-dir", str(run), *SMALL, *flags, "--train-num-steps-per-world"]) == 0
+    )
+    env = json.loads((run / "config.json").read_text())["env"]
+    assert (env["commands"]["frame"], env["commands"]["heading_stiffness"]) == ("base", 0.5)
+    terrain = env["terrain"]
+    assert (terrain["num_steps_choices"], terrain["num_steps_per_world"], terrain["top_length"]) == ([1, 2], True, 19.5)
+    single = tmp_path / "single"
+    assert main(["train", "--algo", "teacher", "--run-dir", str(single), *SMALL, "--train-num-steps", "1"]) == 0
+    env = json.loads((single / "config.json").read_text())["env"]
+    assert (env["commands"]["frame"], env["commands"]["heading_stiffness"]) == ("world", 0.0)
+    assert (env["terrain"]["num_steps"], env["terrain"]["num_steps_choices"]) == (1, [])
 
 
 def test_resume_continues_the_iteration_count(tmp_path, teacher_run, capsys):
@@ -127,6 +151,9 @@ def test_export_loads_back_and_gives_the_same_actions(teacher_run, tmp_path):
             "error: --teacher-checkpoint no such file",
         ),
         (["train", "--algo-cfg.lambda-bc", "-1"], "error: --algo-cfg.lambda-bc must be >= 0, got -1.0"),
+        (["train", "--heading-stiffness", "-1"], "error: --heading-stiffness must be >= 0 (0: off), got -1.0"),
+        (["train", "--train-num-steps", "0"], "error: --train-num-steps must be riser counts >= 1"),
+        (["train", "--train-num-steps-per-world"], "error: --train-num-steps-per-world needs two or more"),
     ],
 )
 def test_impossible_values_exit_2_naming_the_flag(argv, message, capsys):
