@@ -1,8 +1,11 @@
 """Prints the terrain-curriculum levels that the committed checkpoints' curricula hold: over all worlds for the
 runs that draw a world's riser count at each reset, per count for the run that keeps one per world (world index
-mod 3 -> 1, 2, 5 risers); with each level's riser height from the run's config (python levels.py, in this folder)."""
+mod 3 -> 1, 2, 5 risers); with each level's riser height from the run's config (python levels.py, in this folder).
+Other checkpoints (each with its run's config.json beside it): python levels.py LABEL=PATH ...
+"""
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +20,8 @@ CHECKPOINTS = [
     ("kept per world, it. 5994", "checkpoints/px0.75-per-world/model_5994.pt"),
     ("kept per world, seed 1, it. 5993", "checkpoints/px0.75-per-world-seed1/model_5993.pt"),
 ]
+if sys.argv[1:]:
+    CHECKPOINTS = [tuple(arg.split("=", 1)) for arg in sys.argv[1:]]
 
 print("| checkpoint | worlds | mean level | worlds at level 0, 1, ..., 9 | share on risers >= 0.15 m |")
 print("|---|---|---|---|---|")
