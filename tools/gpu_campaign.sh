@@ -19,8 +19,8 @@
 # PK_EXTRA to the contact-guided or the prior-knowledge one only (e.g. a biped entropy coefficient); SEEDS
 # (default 0) are the contact-guided student seeds, JOBS (default 1) the training runs each pipeline keeps
 # going at once (`--jobs`; CG_JOBS / PK_JOBS for one pipeline only); SAVE_INTERVAL (100) the checkpoint
-# interval. Re-running a phase on the same tree
-# resumes it (the pipelines skip finished stages, a cut-short run continues from its newest checkpoint),
+# interval. Re-running a phase on the same tree resumes it (the pipelines skip finished stages, a cut-short
+# run continues from its newest checkpoint),
 # which is how a campaign continues over several calls. A training phase returns gpu.txt, PHASE.log, PHASE.tgz
 # (logs, configs, reports of its pipelines) and checkpoints.tar.part-* (every run's newest checkpoint but those
 # SKIP_CHECKPOINTS, a regex, matches, e.g. "teacher/" for a committed one; 15 MiB pieces, as a call returns at
@@ -76,8 +76,8 @@ contact_guided() {  # TEACHER_ITERS STUDENT_ITERS [EPISODES]
   fi
   run python -m newton_stairs reproduce contact-guided --root "$cg_root" --seeds "${seeds[@]}" \
     --num-envs "${NUM_ENVS:-4096}" --teacher-iterations "$1" --iterations "$2" --episodes "${3:-1000}" \
-    --device "${DEVICE:-cuda:0}" --save-interval "${SAVE_INTERVAL:-100}" --jobs "${CG_JOBS:-${JOBS:-1}}" ${CAMPAIGN_EXTRA:-} \
-    ${CG_EXTRA:-}
+    --device "${DEVICE:-cuda:0}" --save-interval "${SAVE_INTERVAL:-100}" --jobs "${CG_JOBS:-${JOBS:-1}}" \
+    ${CAMPAIGN_EXTRA:-} ${CG_EXTRA:-}
 }
 prior_knowledge() {  # ITERS [EPISODES]
   run python -m newton_stairs reproduce prior-knowledge --root "$pk_root" --num-envs "${NUM_ENVS:-4096}" \
