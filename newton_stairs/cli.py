@@ -127,6 +127,8 @@ def train_cmd(
     heading_stiffness: float | None = None,
     train_num_steps: tuple[int, ...] | None = None,
     train_num_steps_per_world: bool = False,
+    gate_tau_up: tuple[float, float] | None = None,
+    gate_tau_down: tuple[float, float] | None = None,
 ) -> int:
     """Trains a policy with rsl-rl (PPO, the wheels-held teacher, uniform or contact-gated PPO-BC).
 
@@ -157,8 +159,18 @@ def train_cmd(
         train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
             (world index mod the number of counts), so the terrain curriculum moves each count's worlds on
             their own.
+        gate_tau_up: Ramp of gate_up (eq. 4) on a wheel's horizontal contact force, LOW HIGH in robot weights
+            m g per wheel; default the task's (0.3 1.0). The gates weight gated-ppo-bc's BC loss (eq. 6).
+        gate_tau_down: Ramp of gate_down (eq. 5) on a wheel's vertical contact force, LOW HIGH [m g per wheel];
+            default the task's (0.6 1.5: a wheel rolling on the flat carries about 0.5, so there w = 1).
     """
-    from newton_stairs.experiments import check_training_variant, with_commands, with_training_stairs
+    from newton_stairs.experiments import (
+        check_gates,
+        check_training_variant,
+        with_commands,
+        with_gates,
+        with_training_stairs,
+    )
     from newton_stairs.runner import TrainCfg, distributed_context, env_cfg_for, train
 
     if distributed and distributed_context() is None:
@@ -186,6 +198,10 @@ def train_cmd(
         check_training_variant(frame, stiffness, train_num_steps, train_num_steps_per_world)
         env_cfg = with_commands(env_cfg, frame, stiffness)
         env_cfg = with_training_stairs(env_cfg, train_num_steps, train_num_steps_per_world)
+    if (gate_tau_up, gate_tau_down) != (None, None):
+        check_gates(gate_tau_up, gate_tau_down)
+        check(task != "biped-stairs", "gate_tau_up" if gate_tau_up else "gate_tau_down", "needs a wheeled task")
+        env_cfg = with_gates(env_cfg_for(cfg) if env_cfg is None else env_cfg, gate_tau_up, gate_tau_down)
     run = train(cfg, env_cfg=env_cfg)
     print(f"run folder: {run}")
     return 0
@@ -481,6 +497,8 @@ def reproduce_contact_guided_cmd(
     heading_stiffness: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
     train_num_steps_per_world: bool = False,
+    gate_tau_up: tuple[float, float] | None = None,
+    gate_tau_down: tuple[float, float] | None = None,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
 ) -> int:
     """Teacher -> ppo, ppo-bc, gated-ppo-bc students per seed -> eval of the students into <root>/eval.
@@ -513,6 +531,10 @@ def reproduce_contact_guided_cmd(
         train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
             (world index mod the number of counts), so the terrain curriculum moves each count's worlds on
             their own.
+        gate_tau_up: Ramp of gate_up (eq. 4) in the students' runs, LOW HIGH [m g per wheel]; default the
+            preset's (0.3 1.0).
+        gate_tau_down: Ramp of gate_down (eq. 5) in the students' runs, LOW HIGH [m g per wheel]; default the
+            preset's (0.6 1.5). The teacher keeps the preset's ramps: it has no BC loss.
     """
     from newton_stairs.experiments import ReproduceCfg, reproduce_contact_guided
 
@@ -535,6 +557,8 @@ def reproduce_contact_guided_cmd(
         heading_stiffness=heading_stiffness,
         train_num_steps=train_num_steps,
         train_num_steps_per_world=train_num_steps_per_world,
+        gate_tau_up=gate_tau_up,
+        gate_tau_down=gate_tau_down,
     )
     return reproduce_contact_guided(cfg)
 

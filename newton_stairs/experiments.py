@@ -53,6 +53,7 @@ from newton_stairs.config import (
     TASKS,
     AlgoCfg,
     EnvCfg,
+    GateCfg,
     biped_stairs,
     check,
     check_length,
@@ -303,6 +304,25 @@ def with_training_stairs(env_cfg: EnvCfg, train_num_steps: tuple[int, ...] | Non
     return with_long_landing(dataclasses.replace(env_cfg, terrain=terrain))
 
 
+def check_gates(tau_up: tuple[float, float] | None, tau_down: tuple[float, float] | None) -> None:
+    """--gate-tau-up / --gate-tau-down: a (low, high) ramp in robot weights m g per wheel, 0 <= low < high, or
+    None (the preset's); a ConfigError names the flag."""
+    for name, ramp in (("gate_tau_up", tau_up), ("gate_tau_down", tau_down)):
+        check(
+            ramp is None or (len(ramp) == 2 and all(map(math.isfinite, ramp)) and 0 <= ramp[0] < ramp[1]),
+            name,
+            f"must be LOW HIGH with 0 <= LOW < HIGH [m g per wheel], got {ramp}",
+        )
+
+
+def with_gates(env_cfg: EnvCfg, tau_up: tuple[float, float] | None, tau_down: tuple[float, float] | None) -> EnvCfg:
+    """``env_cfg`` with the contact gates' ramps (eqs. 4, 5; ``GateCfg``) replaced where given (None: kept)."""
+    ramps = {k: tuple(v) for k, v in (("tau_up", tau_up), ("tau_down", tau_down)) if v is not None}
+    if not ramps:
+        return env_cfg
+    return dataclasses.replace(env_cfg, gates=GateCfg(**(dataclasses.asdict(env_cfg.gates) | ramps)))
+
+
 # =================================================================================================
 # contact-guided seed
 # =================================================================================================
@@ -339,12 +359,18 @@ class ReproduceCfg:
     at each reset (``TerrainCfg.num_steps_choices``). The evaluation keeps its own staircase."""
     train_num_steps_per_world: bool = False
     """With several train_num_steps: each world keeps one count for the run (``TerrainCfg.num_steps_per_world``)."""
+    gate_tau_up: tuple[float, float] | None = None
+    """Ramp of gate_up (eq. 4) in the students' envs, (low, high) [m g per wheel]; None: the preset's (``GateCfg``).
+    The teacher's run, which has no BC loss, keeps the preset's."""
+    gate_tau_down: tuple[float, float] | None = None
+    """Ramp of gate_down (eq. 5) in the students' envs [m g per wheel]; None: the preset's."""
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
         check_training_variant(
             self.command_frame, self.heading_stiffness, self.train_num_steps, self.train_num_steps_per_world
         )
+        check_gates(self.gate_tau_up, self.gate_tau_down)
         check(
             self.teacher_iterations is None or self.teacher_iterations > 0,
             "teacher_iterations",
@@ -436,13 +462,16 @@ def _gates_finished(report: Path, traced: Sequence[tuple[str, Path]], height: fl
 
 
 def _variant_env(cfg: ReproduceCfg, task: str, seed: int) -> EnvCfg | None:
-    """The env of a run of ``task`` under the pipeline's training variant; None (the task preset's, as the
-    runner builds it) when the variant is the default, so such runs stay as they were before it existed."""
-    if (cfg.command_frame, cfg.heading_stiffness, cfg.train_num_steps) == ("world", 0.0, None):
+    """The env of a run of ``task`` under the pipeline's training variant (the gate ramps for the students'
+    task only); None (the task preset's, as the runner builds it) when the variant is the default, so such runs
+    stay as they were before it existed."""
+    gates = (cfg.gate_tau_up, cfg.gate_tau_down) if task == "wheeled-stairs" else (None, None)
+    if (cfg.command_frame, cfg.heading_stiffness, cfg.train_num_steps, *gates) == ("world", 0.0, None, None, None):
         return None
     env_cfg = dataclasses.replace(TASKS[task](), num_envs=cfg.num_envs, seed=seed)
     env_cfg = with_commands(env_cfg, cfg.command_frame, cfg.heading_stiffness)
-    return with_training_stairs(env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world)
+    env_cfg = with_training_stairs(env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world)
+    return with_gates(env_cfg, *gates)
 
 
 def _student_cfg(fields: dict, teacher: Path) -> TrainCfg:

@@ -41,6 +41,12 @@ class Args:
     """Training wall time of the run [s]."""
     wall_time_source: str = "its pipeline stage: env build + training"
     """What --wall-time-s measured (printed beside it)."""
+    history: str | None = None
+    """Where each span of iterations ran, for a run continued on other machines or world counts (printed as is),
+    e.g. "0-699 on an H100 at 4096 worlds; 700-1499 on a 2-core CPU at 256 worlds"."""
+    env_steps: int | None = None
+    """Env-steps of that whole history; default iterations x the run's envs x steps, which is wrong for a run
+    continued at another world count."""
     root: Path = REPO_ROOT / "policies"
 
 
@@ -101,9 +107,14 @@ def main(args: Args) -> None:
         "",
         f"- command: `{args.command}`",
         f"- commit: `{args.commit}`; card: {args.card}",
-        f"- iterations: {iteration + 1} x {train_cfg.num_envs} envs x {train_cfg.algo_cfg.num_steps_per_env} steps "
-        f"= {steps:,} env-steps"
+        (
+            f"- iterations: {iteration + 1} x {train_cfg.num_envs} envs x {train_cfg.algo_cfg.num_steps_per_env} steps "
+            f"= {steps:,} env-steps"
+            if args.env_steps is None
+            else f"- iterations: {iteration + 1}, {args.env_steps:,} env-steps over the history below"
+        )
         + (f"; wall time {args.wall_time_s:.0f} s ({args.wall_time_source})" if args.wall_time_s is not None else ""),
+        *([f"- history: {args.history}"] if args.history else []),
         f"- source checkpoint: `{Path(*Path(checkpoint).parts[-3:])}`",
         "",
         "## Evaluation",

@@ -38,6 +38,19 @@ def test_ship_policy_writes_policy_config_and_card(shipped):
     assert "| 0.05 | 1 |" in card  # the eval row of this run
 
 
+def test_ship_policy_card_tells_a_continued_runs_history(shipped, load_tool):
+    """--history and --env-steps: a run continued on other machines or world counts gets its spans and the
+    env-steps of all of them, instead of iterations x the last segment's envs x steps."""
+    ship = load_tool("ship_policy")
+    history = "0 on a GPU at 2 worlds; 1 on a CPU at 1 world"
+    root = shipped.parent
+    args = ship.Args(run=root.parent / "run", name="continued", history=history, env_steps=12, root=root)
+    ship.main(args)
+    card = (root / "continued" / "card.md").read_text()
+    assert "- iterations: 2, 12 env-steps over the history below" in card
+    assert f"- history: {history}" in card and "x 2 envs" not in card
+
+
 def test_demo_evaluates_a_shipped_policy_and_writes_usd(shipped, tmp_path, capsys):
     out = tmp_path / "demo"
     argv = ["demo", "--policy", str(shipped / "policy.pt"), "--riser-heights", "0.05", "0.10", "--episodes", "1"]

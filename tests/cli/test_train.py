@@ -154,6 +154,8 @@ def test_export_loads_back_and_gives_the_same_actions(teacher_run, tmp_path):
         (["train", "--heading-stiffness", "-1"], "error: --heading-stiffness must be >= 0 (0: off), got -1.0"),
         (["train", "--train-num-steps", "0"], "error: --train-num-steps must be riser counts >= 1"),
         (["train", "--train-num-steps-per-world"], "error: --train-num-steps-per-world needs two or more"),
+        (["train", "--gate-tau-down", "0.4", "0.1"], "error: --gate-tau-down must be LOW HIGH with 0 <= LOW < HIGH"),
+        (["train", "--task", "biped-stairs", "--gate-tau-up", "0.2", "0.5"], "error: --gate-tau-up needs a wheeled"),
     ],
 )
 def test_impossible_values_exit_2_naming_the_flag(argv, message, capsys):
@@ -172,6 +174,18 @@ def test_students_train_with_the_frozen_teacher(algo, teacher_run, tmp_path):
     assert saved["actor_state_dict"]["mlp.4.weight"].shape[0] == 8  # the student drives all 8 DoF
     # the teacher's observation group reads the command in the teacher's frame, recorded in the run
     assert json.loads((run / "config.json").read_text())["env"]["teacher_command_frame"] == "world"
+
+
+def test_gate_ramps_reach_the_students_run(teacher_run, tmp_path):
+    """--gate-tau-down 0.1 0.4: the gated student's env gates with that ramp (config.json), gate_up keeps the
+    task's; without the flags a run keeps the preset's ramps."""
+    run = tmp_path / "gated"
+    teacher = str(teacher_run / "model_1.pt")
+    argv = ["train", "--algo", "gated-ppo-bc", "--teacher-checkpoint", teacher, "--run-dir", str(run), *SMALL]
+    assert main([*argv, "--gate-tau-down", "0.1", "0.4"]) == 0
+    gates = json.loads((run / "config.json").read_text())["env"]["gates"]
+    assert gates == {"tau_up": [0.3, 1.0], "tau_down": [0.1, 0.4]}
+    assert json.loads((teacher_run / "config.json").read_text())["env"]["gates"]["tau_down"] == [0.6, 1.5]
 
 
 def test_a_student_feeds_its_teacher_the_command_frame_it_trained_with(teacher_run, tmp_path):

@@ -68,9 +68,11 @@ def test_reproduce_training_variant_reaches_every_run(tmp_path, capsys):
     """--command-frame base --heading-stiffness 0.5 --train-num-steps 1 3 --train-num-steps-per-world train the
     teacher and every student in the base frame with the heading hold, on one or three risers kept per world,
     the landing long enough for a 20 s episode at 1 m/s (20 m - 1.5 m to the riser + 1 m); the students' teacher
-    reads its command in the base frame too; the evaluation keeps its five-riser staircase."""
+    reads its command in the base frame too; the evaluation keeps its five-riser staircase. --gate-tau-down
+    0.1 0.4 reaches the students' runs; the teacher keeps the preset's ramp."""
     argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--riser-heights", "0.05"]
     flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", "1", "3"]
+    flags += ["--gate-tau-down", "0.1", "0.4"]
     assert main([*argv, *TINY, *flags, "--train-num-steps-per-world"]) == 0
     assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "ran")
     for run in ("teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0"):
@@ -84,6 +86,7 @@ def test_reproduce_training_variant_reaches_every_run(tmp_path, capsys):
         ), run
         assert env["hold_wheels"] == (run == "teacher")
         assert env["teacher_command_frame"] == (None if run in ("teacher", "ppo/seed0") else "base"), run
+        assert env["gates"] == {"tau_up": [0.3, 1.0], "tau_down": [0.6, 1.5] if run == "teacher" else [0.1, 0.4]}
     results = json.loads((tmp_path / "eval" / "eval.json").read_text())["results"]
     assert all(r["settings"]["num_steps"] == 5 for r in results)
 
@@ -311,6 +314,8 @@ def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
         (["reproduce", "contact-guided", "--heading-stiffness", "nan"], "--heading-stiffness"),
         (["reproduce", "contact-guided", "--train-num-steps", "1", "0"], "--train-num-steps"),
         (["reproduce", "contact-guided", "--train-num-steps-per-world"], "--train-num-steps-per-world"),
+        (["reproduce", "contact-guided", "--gate-tau-up", "-0.1", "1"], "--gate-tau-up"),
+        (["reproduce", "contact-guided", "--gate-tau-down", "0.5", "0.5"], "--gate-tau-down"),
     ],
 )
 def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):
