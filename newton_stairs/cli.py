@@ -190,19 +190,16 @@ def train_cmd(
         algo_cfg=algo_cfg,
         **sizes,
     )
-    env_cfg = None  # the task's preset, unless a training-variant flag changes it
-    if (command_frame, heading_stiffness, train_num_steps) != (None, None, None) or train_num_steps_per_world:
-        env_cfg = env_cfg_for(cfg)
-        frame = env_cfg.commands.frame if command_frame is None else command_frame
-        stiffness = env_cfg.commands.heading_stiffness if heading_stiffness is None else heading_stiffness
-        check_training_variant(frame, stiffness, train_num_steps, train_num_steps_per_world)
-        env_cfg = with_commands(env_cfg, frame, stiffness)
-        env_cfg = with_training_stairs(env_cfg, train_num_steps, train_num_steps_per_world)
-    if (gate_tau_up, gate_tau_down) != (None, None):
-        check_gates(gate_tau_up, gate_tau_down)
-        check(task != "biped-stairs", "gate_tau_up" if gate_tau_up else "gate_tau_down", "needs a wheeled task")
-        env_cfg = with_gates(env_cfg_for(cfg) if env_cfg is None else env_cfg, gate_tau_up, gate_tau_down)
-    run = train(cfg, env_cfg=env_cfg)
+    # the task's preset (what train() builds itself), changed only where a training-variant flag is given
+    env_cfg = env_cfg_for(cfg)
+    frame = env_cfg.commands.frame if command_frame is None else command_frame
+    stiffness = env_cfg.commands.heading_stiffness if heading_stiffness is None else heading_stiffness
+    check_training_variant(frame, stiffness, train_num_steps, train_num_steps_per_world)
+    check_gates(gate_tau_up, gate_tau_down)
+    gated = "gate_tau_up" if gate_tau_up else "gate_tau_down" if gate_tau_down else None
+    check(gated is None or task != "biped-stairs", str(gated), "needs a wheeled task")
+    env_cfg = with_training_stairs(with_commands(env_cfg, frame, stiffness), train_num_steps, train_num_steps_per_world)
+    run = train(cfg, env_cfg=with_gates(env_cfg, gate_tau_up, gate_tau_down))
     print(f"run folder: {run}")
     return 0
 

@@ -378,8 +378,6 @@ def test_standing_on_the_flat_gate_down_follows_its_ramp():
     """A robot standing still on the flat carries about 0.5 m g on each wheel: under the preset's gate_down ramp
     (0.6 -> 1.5 m g) that is below the ramp, so gate_down = 0 and w = 1; under a ramp of 0.1 -> 0.4 m g it is above,
     so gate_down = 1 and w takes eq. 6's floor of 0.2 (the contact-guided seed's lower BC weight off the stairs)."""
-    import dataclasses
-
     from newton_stairs.config import GateCfg
 
     weights = {}
@@ -389,7 +387,7 @@ def test_standing_on_the_flat_gate_down_follows_its_ramp():
         for _ in range(25):  # 0.5 s: the drop from the spawn height has settled
             obs, *_ = env.step(torch.zeros(2, env.num_actions))
         weights[name] = obs["bc_weight"].clone()
-        assert dataclasses.asdict(env.cfg.gates)["tau_up"] == GateCfg().tau_up
+        assert env.cfg.gates.tau_up == GateCfg().tau_up
     preset, low = weights["preset"], weights["low"]
     torch.testing.assert_close(preset[:, 2], torch.zeros(2))  # gate_down
     torch.testing.assert_close(preset[:, 0], torch.ones(2))  # w
