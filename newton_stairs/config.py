@@ -556,6 +556,11 @@ class AlgoCfg:
     hidden_dims: tuple[int, ...] = (512, 256, 128)
     activation: str = "relu"
     init_noise_std: float = 1.0
+    wheel_init_noise_std: float | None = None
+    """Initial std of the wheel actions' Gaussian (wheeled student: actions 6-7) where it differs from
+    ``init_noise_std``; None: the same. Set when a run starts, and once when it resumes a checkpoint that was
+    trained without it (a continuation). Wheel noise of std 1 (10 rad/s) climbs 5 cm risers for the BC students
+    by itself, so their mean action never learns to (results/cpu_pilot_2026-12-17f_teacher_legs/)."""
     num_steps_per_env: int = 24
     num_learning_epochs: int = 5
     num_mini_batches: int = 4
@@ -587,6 +592,8 @@ class AlgoCfg:
         check(self.num_steps_per_env > 0, "algo_cfg.num_steps_per_env", f"must be > 0, got {self.num_steps_per_env}")
         check(self.num_mini_batches > 0, "algo_cfg.num_mini_batches", f"must be > 0, got {self.num_mini_batches}")
         check(self.learning_rate > 0, "algo_cfg.learning_rate", f"must be > 0, got {self.learning_rate}")
+        wheel_std = self.wheel_init_noise_std
+        check(wheel_std is None or wheel_std > 0, "algo_cfg.wheel_init_noise_std", f"must be > 0, got {wheel_std}")
         check(self.lambda_ppo >= 0, "algo_cfg.lambda_ppo", f"must be >= 0, got {self.lambda_ppo}")
         check(self.lambda_bc >= 0, "algo_cfg.lambda_bc", f"must be >= 0, got {self.lambda_bc}")
         check(self.symmetry_coef >= 0, "algo_cfg.symmetry_coef", f"must be >= 0, got {self.symmetry_coef}")

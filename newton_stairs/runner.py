@@ -174,6 +174,9 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
     torch.set_float32_matmul_precision(cfg.algo_cfg.matmul_precision)  # process-wide, as torch keeps it
 
     class AtomicRunner(OnPolicyRunner):
+        wheel_init_noise_std: float | None = None
+        """The wheel actions' initial std this run set (``AlgoCfg.wheel_init_noise_std``), kept in its checkpoints."""
+
         def _configure_multi_gpu(self) -> None:
             dist = distributed_context()
             if dist is None or self.device.startswith("cuda"):
@@ -195,6 +198,8 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
             saved["iter"] = self.current_learning_iteration
             # rsl-rl's infos carry the env's curricula, so that a resume goes on from them (train)
             saved["infos"] = {**(infos or {}), CURRICULA_KEY: self.env.curriculum_state()}
+            if self.wheel_init_noise_std is not None:
+                saved["infos"][WHEEL_STD_KEY] = self.wheel_init_noise_std
             tmp = f"{path}.tmp"
             torch.save(saved, tmp)
             os.replace(tmp, path)  # atomic on POSIX: readers see the old file or the whole new one
@@ -272,6 +277,12 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
             progress(f"{resume} holds no curriculum state (saved before it was kept): the curricula start again")
         else:
             progress(f"continuing its curricula: {env.restore_curricula(curricula)}")
+        runner.wheel_init_noise_std = (infos or {}).get(WHEEL_STD_KEY)
+    wheel_std = cfg.algo_cfg.wheel_init_noise_std
+    if wheel_std is not None and env.num_actions > env.leg_count and runner.wheel_init_noise_std is None:
+        set_action_std(runner.alg.actor, slice(env.leg_count, env.num_actions), wheel_std)
+        runner.wheel_init_noise_std = wheel_std
+        progress(f"wheel actions' std set to {wheel_std:g} (algo_cfg.wheel_init_noise_std)")
     if lead:  # rank 0's env config (its seed offset is 0)
         (run_dir / "config.json").write_text(json.dumps(_jsonable({"train": cfg, "env": env_cfg}), indent=2) + "\n")
     remaining = cfg.max_iterations - runner.current_learning_iteration
@@ -288,6 +299,24 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         progress(f"rank {dist.rank}/{dist.world_size}: actor parameter sum {total:.10e}")
     return run_dir
 
+
+def set_action_std(actor, actions: slice, std: float) -> None:
+    """Sets the std of some actions of an rsl-rl actor's Gaussian (either parameterisation) in place."""
+    import math
+
+    import torch
+
+    distribution = actor.distribution
+    with torch.no_grad():
+        if distribution.std_type == "scalar":
+            distribution.std_param[actions] = std
+        else:
+            distribution.log_std_param[actions] = math.log(std)
+
+
+WHEEL_STD_KEY = "wheel_init_noise_std"
+"""Where a checkpoint's ``infos`` keep the wheel actions' initial std a run set (``AlgoCfg.wheel_init_noise_std``),
+so that a resume does not set it again."""
 
 CURRICULA_KEY = "curricula"
 """Where a checkpoint's ``infos`` keep :meth:`StairsEnv.curriculum_state` (terrain levels, command range, random

@@ -20,7 +20,10 @@ whose far edge is within reach, to tell falls off it from the others; ``--wall-h
 control steps of every world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up,
 gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first riser
 (0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that stands at it;
-``--teacher`` adds a teacher's leg actions on the same states and L_bc against them. Prints one line per latch,
+``--teacher`` adds a teacher's leg actions on the same states and L_bc against them; ``--legs-from-teacher``
+acts with them instead of the student's legs, and ``--wheel-action 0`` holds both wheels' velocity targets at 0
+(``--wheel-action-within 0.25``: only from 0.25 m before the first riser on), to tell the teacher's legs on the
+student's wheels from the student's legs. Prints one line per latch,
 the counts, the furthest-x quantiles, the heading, where the falls were and the zones; ``--json`` writes them.
 Exit 2 on bad input.
 """
@@ -78,6 +81,16 @@ class Args:
     teacher_command_frame: Literal["base", "world"] | None = None
     """With --teacher: the frame of the command the teacher reads ("base" or "world"); default the teacher
     run's (its config.json), else the student's."""
+    legs_from_teacher: bool = False
+    """With --teacher: the student's body acts with the teacher's leg actions (its mean, on the student's
+    states) and the policy's own wheel actions, to tell whether the teacher's legs climb on wheels that the
+    student drives."""
+    wheel_action: float | None = None
+    """Wheeled student: every wheel action is this constant instead of the policy's (0: a velocity target of 0,
+    the wheels braked by their drive), applied after ``--action-offset``. Default: the policy's."""
+    wheel_action_within: float | None = None
+    """With --wheel-action: only in worlds whose base is past this distance before the first riser [m] (e.g.
+    0.25: the policy's wheels on the approach, braked at the riser); default everywhere."""
 
 
 ZONES = {"flat": (None, -0.8), "at_first_riser": (-0.25, 0.05)}
@@ -214,6 +227,7 @@ def probe(args: Args) -> dict:
         frame = args.teacher_command_frame or teacher_command_frame_of(args.teacher) or env_cfg.teacher_command_frame
         env_cfg = dataclasses.replace(env_cfg, teacher_command_frame=frame)
     env = StairsEnv(env_cfg, "cpu")
+    check(args.wheel_action is None or env.num_actions > env.leg_count, "wheel_action", "needs the wheeled student")
     # the keyword only when asked: the probe also runs against an env of a commit whose load_policy lacks it
     options = {"sample": True} if args.sample_actions and not args.sample_only else {}
     policy = load_policy(spec.checkpoint, env, **options)
@@ -241,6 +255,13 @@ def probe(args: Args) -> dict:
         teacher = None if args.teacher is None else _teacher(args.teacher, args.checkpoint, obs, env.leg_count)
         for step in range(steps):
             actions = policy(obs)
+            if args.legs_from_teacher:
+                actions[:, : env.leg_count] = teacher(obs)
+            if args.wheel_action is not None:
+                near = slice(None)
+                if args.wheel_action_within is not None:
+                    near = torch.as_tensor(q[:, 0, 0] >= level.first_riser_x - args.wheel_action_within)
+                actions[near, env.leg_count :] = args.wheel_action
             zones.add(
                 ~ended,
                 q[:, 0, 0],
@@ -306,6 +327,12 @@ def probe(args: Args) -> dict:
         actions = "sampled" + (f" on {list(args.sample_only)}" if args.sample_only else "")
     if args.action_offset:
         actions += f" + offset {list(args.action_offset)}"
+    if args.legs_from_teacher:
+        actions += "; legs: the teacher's mean"
+    if args.wheel_action is not None:
+        actions += f"; wheels: {args.wheel_action:g}"
+        if args.wheel_action_within is not None:
+            actions += f" from {args.wheel_action_within:g} m before the first riser"
     return {
         "checkpoint": str(args.checkpoint),
         "riser_height": args.riser_height,
@@ -378,6 +405,12 @@ def main(args: Args) -> None:
     check(all(math.isfinite(v) for v in offset), "action_offset", f"values must be finite, got {offset}")
     check(args.teacher is None or args.teacher.is_file(), "teacher", f"no such file: {args.teacher}")
     check(args.teacher_command_frame is None or args.teacher is not None, "teacher_command_frame", "needs --teacher")
+    check(not args.legs_from_teacher or args.teacher is not None, "legs_from_teacher", "needs --teacher")
+    wheel = args.wheel_action
+    check(wheel is None or math.isfinite(wheel), "wheel_action", f"must be finite, got {wheel}")
+    within = args.wheel_action_within
+    check(within is None or wheel is not None, "wheel_action_within", "needs --wheel-action")
+    check(within is None or within >= 0, "wheel_action_within", f"must be >= 0 m, got {within}")
     if args.sample_actions:
         from newton_stairs.evaluation import is_torchscript
 

@@ -141,6 +141,43 @@ def test_export_loads_back_and_gives_the_same_actions(teacher_run, tmp_path):
     assert expected.shape == (cfg.num_envs, 6)
 
 
+def _std(checkpoint):
+    return torch.load(checkpoint, weights_only=False)["actor_state_dict"]["distribution.std_param"]
+
+
+def test_wheel_init_noise_std_is_set_once_per_run(teacher_run, tmp_path, capsys):
+    """--algo-cfg.wheel-init-noise-std 0.2: a new run starts with its wheel actions' std there (the legs' at 1);
+    a resume of it keeps what the run has learnt, while a resume of a run trained without it sets it once (a
+    continuation); the teacher, without wheel actions, is unchanged."""
+    flag = ["--algo-cfg.wheel-init-noise-std", "0.2"]
+    run = tmp_path / "ppo"
+    assert main(["train", "--algo", "ppo", "--run-dir", str(run), *SMALL, *flag, "--max-iterations", "1"]) == 0
+    std = _std(run / "model_0.pt")  # after one update: within its step of the start
+    torch.testing.assert_close(std[6:], torch.full((2,), 0.2), atol=0.05, rtol=0)
+    torch.testing.assert_close(std[:6], torch.ones(6), atol=0.05, rtol=0)
+    saved = torch.load(run / "model_0.pt", weights_only=False)
+    assert saved["infos"]["wheel_init_noise_std"] == 0.2
+    assert "wheel actions' std set to 0.2" in capsys.readouterr().out
+    saved["actor_state_dict"]["distribution.std_param"][6:] = 0.5  # as if the run had learnt 0.5
+    torch.save(saved, run / "model_0.pt")
+    assert main(["train", "--algo", "ppo", "--run-dir", str(run), *SMALL, *flag, "--max-iterations", "2"]) == 0
+    assert "std set" not in capsys.readouterr().out
+    torch.testing.assert_close(_std(run / "model_1.pt")[6:], torch.full((2,), 0.5), atol=0.05, rtol=0)
+
+    plain = tmp_path / "plain"
+    assert main(["train", "--algo", "ppo", "--run-dir", str(plain), *SMALL, "--max-iterations", "1"]) == 0
+    assert "wheel_init_noise_std" not in torch.load(plain / "model_0.pt", weights_only=False)["infos"]
+    capsys.readouterr()
+    assert main(["train", "--algo", "ppo", "--run-dir", str(plain), *SMALL, *flag, "--max-iterations", "2"]) == 0
+    assert "wheel actions' std set to 0.2" in capsys.readouterr().out
+    torch.testing.assert_close(_std(plain / "model_1.pt")[6:], torch.full((2,), 0.2), atol=0.05, rtol=0)
+
+    teacher = tmp_path / "teacher"
+    assert main(["train", "--algo", "teacher", "--run-dir", str(teacher), *SMALL, *flag, "--max-iterations", "1"]) == 0
+    assert "std set" not in capsys.readouterr().out
+    torch.testing.assert_close(_std(teacher / "model_0.pt"), torch.ones(6), atol=0.05, rtol=0)
+
+
 @pytest.mark.parametrize(
     "argv, message",
     [
@@ -151,6 +188,7 @@ def test_export_loads_back_and_gives_the_same_actions(teacher_run, tmp_path):
             "error: --teacher-checkpoint no such file",
         ),
         (["train", "--algo-cfg.lambda-bc", "-1"], "error: --algo-cfg.lambda-bc must be >= 0, got -1.0"),
+        (["train", "--algo-cfg.wheel-init-noise-std", "0"], "error: --algo-cfg.wheel-init-noise-std must be > 0"),
         (["train", "--heading-stiffness", "-1"], "error: --heading-stiffness must be >= 0 (0: off), got -1.0"),
         (["train", "--train-num-steps", "0"], "error: --train-num-steps must be riser counts >= 1"),
         (["train", "--train-num-steps-per-world"], "error: --train-num-steps-per-world needs two or more"),

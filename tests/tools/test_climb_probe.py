@@ -9,6 +9,7 @@ import pytest
 from newton_stairs.config import REPO_ROOT, ConfigError
 
 SHIPPED = REPO_ROOT / "policies" / "wheeled-ppo" / "policy.pt"
+BIPED = REPO_ROOT / "policies" / "biped-px0.75" / "policy.pt"
 
 
 @pytest.mark.slow
@@ -53,26 +54,34 @@ def _constant_actor(checkpoint, bias):
     torch.save(saved, checkpoint)
 
 
+STUDENT = [0.1, -0.2, 0.3, 0.0, 0.05, -0.1, 0.4, 0.2]
+TEACHER = [0.0, 0.1, 0.1, -0.1, 0.05, 0.2]
+
+
+@pytest.fixture(scope="module")
+def constant_runs(tmp_path_factory):
+    """A one-iteration PPO student and teacher run whose actors output STUDENT and TEACHER for every obs."""
+    from newton_stairs.config import AlgoCfg
+    from newton_stairs.runner import TrainCfg, latest_checkpoint, train
+
+    root = tmp_path_factory.mktemp("constant_runs")
+    algo = AlgoCfg(hidden_dims=(16,), num_steps_per_env=4, num_mini_batches=1, num_learning_epochs=1)
+    runs = {}
+    for name, bias in (("ppo", STUDENT), ("teacher", TEACHER)):
+        cfg = TrainCfg(algo=name, num_envs=2, max_iterations=1, device="cpu", run_dir=root / name, algo_cfg=algo)
+        train(cfg, progress=lambda _: None)
+        runs[name] = latest_checkpoint(root / name)
+        _constant_actor(runs[name], bias)
+    return runs
+
+
 @pytest.mark.slow
-def test_zones_report_the_teachers_leg_actions_and_bc_loss(load_tool, tmp_path, capsys):
+def test_zones_report_the_teachers_leg_actions_and_bc_loss(constant_runs, load_tool, tmp_path, capsys):
     """A constant student and a constant teacher: the flat zone's action means are their outputs and L_bc the
     squared distance of the leg actions; in three steps from the spawn nobody is at the first riser."""
     import numpy as np
 
-    from newton_stairs.config import AlgoCfg
-    from newton_stairs.runner import TrainCfg, latest_checkpoint, train
-
-    algo = AlgoCfg(hidden_dims=(16,), num_steps_per_env=4, num_mini_batches=1, num_learning_epochs=1)
-    runs = {}
-    for name in ("ppo", "teacher"):
-        cfg = TrainCfg(algo=name, num_envs=2, max_iterations=1, device="cpu", run_dir=tmp_path / name, algo_cfg=algo)
-        train(cfg, progress=lambda _: None)
-        runs[name] = latest_checkpoint(tmp_path / name)
-    student = [0.1, -0.2, 0.3, 0.0, 0.05, -0.1, 0.4, 0.2]
-    teacher = [0.0, 0.1, 0.1, -0.1, 0.05, 0.2]
-    _constant_actor(runs["ppo"], student)
-    _constant_actor(runs["teacher"], teacher)
-
+    runs, student, teacher = constant_runs, STUDENT, TEACHER
     tool = load_tool("climb_probe")
     out = tmp_path / "probe.json"
     tool.main(
@@ -90,6 +99,28 @@ def test_zones_report_the_teachers_leg_actions_and_bc_loss(load_tool, tmp_path, 
     w, up, down = flat["gates_mean"]
     assert 0 <= up <= 1 and 0 <= down <= 1 and 0.2 <= w <= 2
     assert f"L_bc {expected:.3f}" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_legs_from_the_teacher_and_a_constant_wheel_action_replace_the_students(constant_runs, load_tool, tmp_path):
+    """--legs-from-teacher acts with the teacher's leg actions (L_bc 0) and --wheel-action sets both wheels', but
+    with --wheel-action-within only near the riser (three steps from the spawn: nowhere)."""
+    import numpy as np
+
+    tool = load_tool("climb_probe")
+    out = tmp_path / "probe.json"
+    args = tool.Args(checkpoint=constant_runs["ppo"], teacher=constant_runs["teacher"], legs_from_teacher=True,
+                     wheel_action=-0.3, riser_height=0.05, worlds=2, max_steps=3, json=out)  # fmt: skip
+    tool.main(args)
+    report = json.loads(out.read_text())
+    flat = report["zones"]["flat"]
+    np.testing.assert_allclose(flat["actions_mean"], TEACHER + [-0.3, -0.3], atol=1e-6)
+    assert flat["l_bc_mean"] == pytest.approx(0.0, abs=1e-10)
+    assert report["actions"] == "mean; legs: the teacher's mean; wheels: -0.3"
+    tool.main(dataclasses.replace(args, wheel_action_within=0.25))
+    report = json.loads(out.read_text())
+    np.testing.assert_allclose(report["zones"]["flat"]["actions_mean"], TEACHER + STUDENT[6:], atol=1e-6)
+    assert report["actions"].endswith("wheels: -0.3 from 0.25 m before the first riser")
 
 
 @pytest.mark.slow
@@ -189,6 +220,11 @@ def test_action_offset_adds_its_value_to_each_action(load_tool):
         (["--checkpoint", str(SHIPPED), "--action-offset", "0", "nan"], "--action-offset"),
         (["--checkpoint", str(SHIPPED), "--teacher", "missing.pt"], "--teacher"),
         (["--checkpoint", str(SHIPPED), "--teacher-command-frame", "base"], "--teacher-command-frame"),
+        (["--checkpoint", str(SHIPPED), "--legs-from-teacher"], "--legs-from-teacher"),
+        (["--checkpoint", str(SHIPPED), "--wheel-action", "nan"], "--wheel-action"),
+        (["--checkpoint", str(BIPED), "--wheel-action", "0", "--max-steps", "1"], "--wheel-action"),
+        (["--checkpoint", str(SHIPPED), "--wheel-action-within", "0.25"], "--wheel-action-within"),
+        (["--checkpoint", str(SHIPPED), "--wheel-action", "0", "--wheel-action-within", "-1"], "--wheel-action-within"),
     ],
 )
 def test_bad_input_exits_2_naming_the_flag(flags, field, tmp_path, run_tool):
