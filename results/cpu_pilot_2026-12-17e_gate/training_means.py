@@ -25,13 +25,21 @@ RUNS = (
 )
 WINDOWS = ((1300, 1359), (1400, 1499), (1500, 1599))
 
-print("| run | iterations | " + " | ".join(KEYS) + " |\n|---|---|" + "---|" * len(KEYS))
-for run, last in RUNS:
-    with gzip.open(HERE / "logs" / f"{run}.log.gz", "rt") as log:
-        data = rows(log.read(), KEYS)
-    for lo, hi in (w for w in WINDOWS if w[1] <= last):
+
+def window_means(log: Path, windows, keys) -> list[tuple[int, int, list[float]]]:
+    """(low, high, the mean of each key) per window [low, high] of logged iterations that the gzipped log holds."""
+    with gzip.open(log, "rt") as text:
+        data = rows(text.read(), keys)
+    out = []
+    for lo, hi in windows:
         picked = [values for it, values in data if lo <= it <= hi]
-        if not picked:
-            continue
-        means = [statistics.mean(v[k] for v in picked if not math.isnan(v[k])) for k in KEYS]
-        print(f"| {run} | {lo}-{hi} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
+        if picked:
+            out.append((lo, hi, [statistics.mean(v[k] for v in picked if not math.isnan(v[k])) for k in keys]))
+    return out
+
+
+if __name__ == "__main__":
+    print("| run | iterations | " + " | ".join(KEYS) + " |\n|---|---|" + "---|" * len(KEYS))
+    for run, last in RUNS:
+        for lo, hi, means in window_means(HERE / "logs" / f"{run}.log.gz", [w for w in WINDOWS if w[1] <= last], KEYS):
+            print(f"| {run} | {lo}-{hi} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
