@@ -29,7 +29,8 @@ stage that has started is never cut short, so keep ``--iterations`` small enough
 ``--jobs N`` trains up to N runs at once, each in its own process on the same device (its console output
 goes to ``<run>/stage.log``): the PPO students next to the teacher, then the BC students once the teacher
 is final; every P_x run of a sweep before the measurements. One GPU at 4096 worlds is mostly idle while a
-learner launches its small kernels (docs/performance.md), so a few runs at once share it well.
+learner launches its small kernels (docs/performance.md), so a few runs at once share it well. On a CPU
+device the processes share the cores out (:func:`process_threads`) instead of each taking all of them.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ import os
 import signal
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -215,7 +216,9 @@ def _run_in_processes(stages, budget, progress, jobs, results, resolve) -> None:
                     continue
                 log = cfg.resolved_run_dir / "stage.log"
                 log.parent.mkdir(parents=True, exist_ok=True)
-                process = context.Process(target=_train_process, args=(cfg, stage.env_cfg, str(log)), daemon=True)
+                threads = process_threads(cfg.device, jobs, os.cpu_count(), os.environ)
+                args = (cfg, stage.env_cfg, str(log), threads)
+                process = context.Process(target=_train_process, args=args, daemon=True)
                 process.start()
                 running[process.sentinel] = (stage, process, cfg, time.monotonic(), last is not None)
                 progress(f"stage {stage.name}: started (pid {process.pid}, log {log})")
@@ -239,8 +242,22 @@ def _run_in_processes(stages, budget, progress, jobs, results, resolve) -> None:
             process.join()
 
 
-def _train_process(cfg: TrainCfg, env_cfg: EnvCfg | None, log: str) -> None:
-    """A spawned training process: stdout and stderr (Python's and the C libraries') append to ``log``."""
+def process_threads(device: str, jobs: int, cpu_count: int | None, environ: Mapping[str, str]) -> int | None:
+    """torch's CPU threads for each of ``jobs`` training processes: on a CPU device the cores shared out
+    (at least one each); None, torch's default, on a GPU or where ``OMP_NUM_THREADS`` is set.
+
+    torch's default gives every process all the cores, so N CPU runs at once oversubscribe them and its
+    OpenMP threads wait on each other (three 256-world runs on two cores: results/cpu_pilot_2026-12-17f_*)."""
+    if not device.startswith("cpu") or "OMP_NUM_THREADS" in environ:
+        return None
+    return max(1, (cpu_count or 1) // jobs)
+
+
+def _train_process(cfg: TrainCfg, env_cfg: EnvCfg | None, log: str, threads: int | None = None) -> None:
+    """A spawned training process: stdout and stderr (Python's and the C libraries') append to ``log``;
+    ``threads``: torch's CPU threads (None: its default)."""
+    import torch
+
     from newton_stairs import runner
 
     with open(log, "a") as stream:
@@ -248,6 +265,9 @@ def _train_process(cfg: TrainCfg, env_cfg: EnvCfg | None, log: str) -> None:
         sys.stderr.flush()
         os.dup2(stream.fileno(), 1)
         os.dup2(stream.fileno(), 2)
+        if threads is not None:
+            torch.set_num_threads(threads)
+        print(f"torch CPU threads: {torch.get_num_threads()}", flush=True)
         runner.train(cfg, env_cfg=env_cfg)
 
 

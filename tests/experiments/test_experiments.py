@@ -3,11 +3,14 @@
 import contextlib
 import io
 import json
+import os
 import shutil
 
 import pytest
+import torch
 
 from newton_stairs.cli import main
+from newton_stairs.experiments import process_threads
 
 pytestmark = pytest.mark.slow
 
@@ -156,10 +159,28 @@ def test_jobs_train_in_processes_then_skip(tmp_path, capsys):
     assert _statuses("\n".join(lines)) == dict.fromkeys(STAGES, "ran")
     results = json.loads((tmp_path / "eval" / "eval.json").read_text())["results"]
     assert [r["name"] for r in results] == STAGES[1:4]  # the pipeline's order, not the finishing order
+    threads = process_threads("cpu", 3, os.cpu_count(), os.environ) or torch.get_num_threads()
     for run in ("teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0"):
-        assert "Learning iteration" in (tmp_path / run / "stage.log").read_text()  # rsl-rl's log went there
+        log = (tmp_path / run / "stage.log").read_text()
+        assert "Learning iteration" in log  # rsl-rl's log went there
+        assert f"torch CPU threads: {threads}\n" in log  # the cores shared out between the three processes
     assert main([*argv, *TINY, "--jobs", "3"]) == 0
     assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "skipped")
+
+
+@pytest.mark.parametrize(
+    ("device", "jobs", "cores", "environ", "threads"),
+    [
+        ("cpu", 1, 2, {}, 2),
+        ("cpu", 3, 2, {}, 1),  # more processes than cores: one thread each, never 0
+        ("cpu", 2, 16, {}, 8),
+        ("cpu", 4, None, {}, 1),  # os.cpu_count() unknown
+        ("cpu", 2, 16, {"OMP_NUM_THREADS": "3"}, None),  # the user's setting wins
+        ("cuda:0", 3, 16, {}, None),  # torch's default on a GPU
+    ],
+)
+def test_process_threads_share_the_cores_on_cpu(device, jobs, cores, environ, threads):
+    assert process_threads(device, jobs, cores, environ) == threads
 
 
 def test_failed_training_process_raises_with_its_log(tmp_path):
