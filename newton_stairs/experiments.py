@@ -247,7 +247,8 @@ def process_threads(device: str, jobs: int, cpu_count: int | None, environ: Mapp
     (at least one each); None, torch's default, on a GPU or where ``OMP_NUM_THREADS`` is set.
 
     torch's default gives every process all the cores, so N CPU runs at once oversubscribe them and its
-    OpenMP threads wait on each other (three 256-world runs on two cores: results/cpu_pilot_2026-12-17f_*)."""
+    OpenMP threads wait on each other (three 256-world runs on two cores: section 3 of
+    results/cpu_pilot_2026-12-17f_teacher_legs/README.md)."""
     if not device.startswith("cpu") or "OMP_NUM_THREADS" in environ:
         return None
     return max(1, (cpu_count or 1) // jobs)
