@@ -1,7 +1,10 @@
-"""The three 12-16c students (wheel std 0.2 from iteration 1100) checkpoint by checkpoint, 1649-2099: the
-mean-action success at 5 and 10 cm from each committed evaluation (evals/*-from1100-wstd0.2_mean_it*/eval.json),
-episodes that climbed and that fell, the mean over the checkpoints, and at how many checkpoints the gated
-student is ahead of the uniform one (intervals apart) and of the PPO one:
+"""The 12-16c students (wheel std 0.2 from iteration 1100) checkpoint by checkpoint, from every committed
+evaluation (evals/*-from1100-wstd0.2[-seed1]_mean_it*/eval.json; each result's algorithm from its method, its
+iteration from its checkpoint's name): the mean-action success, episodes that climbed and that fell, the mean
+over the checkpoints, and at how many checkpoints the gated student is ahead of the others at 5 cm (and with
+the intervals apart).
+Table 1: the three students, seed 0, 1649-2099, at 5 and 10 cm. Table 2: the two BC students, training seeds 0
+and 1, 1500-1649, at 5 cm:
 
     python results/cpu_pilot_2026-12-17f_teacher_legs/checkpoint_trend.py
 """
@@ -11,19 +14,20 @@ import statistics
 from pathlib import Path
 
 HERE = Path(__file__).parent
-ALGOS = ("ppo", "ppo-bc", "gated-ppo-bc")
-HEIGHTS = (0.05, 0.10)
 
 
-def rows(algo: str) -> dict[int, dict[float, dict]]:
-    """iteration -> riser height -> that height's result, over every evaluation of the student."""
-    out: dict[int, dict[float, dict]] = {}
-    for path in sorted(HERE.glob(f"evals/{algo}-from1100-wstd0.2_mean_it*/eval.json")):
+def rows(seed_suffix: str, first: int, last: int) -> dict[str, dict[int, dict[float, dict]]]:
+    """algorithm -> iteration -> riser height -> that height's result, for iterations first..last."""
+    out: dict[str, dict[int, dict[float, dict]]] = {}
+    for path in sorted(HERE.glob(f"evals/*-from1100-wstd0.2{seed_suffix}_mean_it*/eval.json")):
         for result in json.loads(path.read_text())["results"]:
-            iteration = int(Path(result["checkpoint"]).stem.removeprefix("model_"))
-            for height in result["heights"]:
-                out.setdefault(iteration, {})[round(height["riser_height"], 2)] = height
-    return {it: by_height for it, by_height in sorted(out.items()) if it >= 1649}
+            algo = result["method"].split(" (")[0]
+            iteration = Path(result["checkpoint"]).stem.removeprefix("model_")
+            if first <= int(iteration) <= last:
+                for height in result["heights"]:
+                    by_height = out.setdefault(algo, {}).setdefault(int(iteration), {})
+                    by_height[round(height["riser_height"], 2)] = height
+    return out
 
 
 def cell(height: dict) -> str:
@@ -33,25 +37,44 @@ def cell(height: dict) -> str:
     )
 
 
-if __name__ == "__main__":
-    data = {algo: rows(algo) for algo in ALGOS}
-    iterations = sorted(set.intersection(*(set(d) for d in data.values())))
-    header = " | ".join(f"{a} {int(100 * h)} cm" for h in HEIGHTS for a in ALGOS)
-    print(f"| iteration | {header} |\n|---|" + "---|" * (len(ALGOS) * len(HEIGHTS)))
+def table(columns: dict[str, dict[int, dict[float, dict]]], heights: tuple[float, ...]) -> list[int]:
+    """Print one row per iteration that every column has, and the means; the iterations."""
+    iterations = sorted(set.intersection(*(set(c) for c in columns.values())))
+    header = " | ".join(f"{name} {round(100 * h)} cm" for h in heights for name in columns)
+    print(f"| iteration | {header} |\n|---|" + "---|" * (len(columns) * len(heights)))
     for it in iterations:
-        print(f"| {it} | " + " | ".join(cell(data[a][it][h]) for h in HEIGHTS for a in ALGOS) + " |")
+        print(f"| {it} | " + " | ".join(cell(c[it][h]) for h in heights for c in columns.values()) + " |")
     means = [
-        f"{100 * statistics.mean(data[a][it][h]['success_rate'] for it in iterations):.1f}"
-        for h in HEIGHTS
-        for a in ALGOS
+        f"{100 * statistics.mean(c[it][h]['success_rate'] for it in iterations):.1f}"
+        for h in heights
+        for c in columns.values()
     ]
     print(f"| mean of {len(iterations)} | " + " | ".join(means) + " |")
     print("\n(success [%] [Wilson 95 %] (episodes that climbed / that fell) of 200 per height)\n")
+    return iterations
+
+
+def ahead(gated: dict[int, dict[float, dict]], other: dict[int, dict[float, dict]], iterations: list[int], name: str):
+    five = [(gated[it][0.05], other[it][0.05]) for it in iterations]
+    more = sum(g["success_rate"] > o["success_rate"] for g, o in five)
+    apart = sum(g["interval"][0] > o["interval"][1] for g, o in five)
+    print(f"5 cm, gated against {name}: ahead at {more} of {len(five)}, intervals apart at {apart}")
+
+
+if __name__ == "__main__":
+    late = rows("", 1649, 2099)
+    seed0 = {algo: late[algo] for algo in ("ppo", "ppo-bc", "gated-ppo-bc")}
+    iterations = table(seed0, (0.05, 0.10))
     for other in ("ppo-bc", "ppo"):
-        apart = sum(
-            data["gated-ppo-bc"][it][0.05]["interval"][0] > data[other][it][0.05]["interval"][1] for it in iterations
-        )
-        ahead = sum(
-            data["gated-ppo-bc"][it][0.05]["success_rate"] > data[other][it][0.05]["success_rate"] for it in iterations
-        )
-        print(f"5 cm, gated against {other}: ahead at {ahead} of {len(iterations)}, intervals apart at {apart}")
+        ahead(seed0["gated-ppo-bc"], seed0[other], iterations, other)
+    print()
+    early0, early1 = rows("", 1500, 1649), rows("-seed1", 1500, 1649)
+    columns = {
+        f"{algo} seed {seed}": runs.get(algo, {})
+        for seed, runs in ((0, early0), (1, early1))
+        for algo in ("ppo-bc", "gated-ppo-bc")
+    }
+    if all(columns.values()):
+        iterations = table(columns, (0.05,))
+        for seed, runs in ((0, early0), (1, early1)):
+            ahead(runs["gated-ppo-bc"], runs["ppo-bc"], iterations, f"ppo-bc (seed {seed})")

@@ -30,6 +30,8 @@ RUNS = {
     "ppo-from1100-wstd0.2_it1651-2099": ((1850, 1899), (2050, 2099)),
     "ppo-bc-from1100-wstd0.2_it1651-2099": ((1850, 1899), (2050, 2099)),
     "gated-ppo-bc-from1100-wstd0.2_it1651-2099": ((1850, 1899), (2050, 2099)),
+    "ppo-bc-from1100-wstd0.2-seed1_it1101-1649": ((1600, 1649),),
+    "gated-ppo-bc-from1100-wstd0.2-seed1_it1101-1649": ((1600, 1649),),
 }
 
 print("| run | iterations | /episode/success |\n|---|---|---|")
