@@ -1,8 +1,8 @@
 """The 12-16c students (wheel std 0.2 from iteration 1100) checkpoint by checkpoint, from every committed
-evaluation (evals/*-from1100-wstd0.2[-seed1]_mean_it*/eval.json; each result's algorithm from its method, its
-iteration from its checkpoint's name): the mean-action success, episodes that climbed and that fell, the mean
-over the checkpoints, and at how many checkpoints the gated student is ahead of the others at 5 cm (and with
-the intervals apart).
+evaluation (evals/*-from1100-wstd0.2[-seed1]_mean_it*/eval.json, read with EvalResult.from_json; each result's
+algorithm from its method, its iteration from its checkpoint's name): the mean-action success, episodes that
+climbed and that fell, the mean over the checkpoints, and at how many checkpoints the gated student is ahead of
+the others at 5 cm (and with the intervals apart).
 Table 1: the three students, seed 0, 1649-2099, at 5 and 10 cm. Table 2: the two BC students, training seeds 0
 and 1, 1500-1649, at 5 cm:
 
@@ -13,31 +13,34 @@ import json
 import statistics
 from pathlib import Path
 
+from newton_stairs.evaluation import EvalResult, HeightResult
+
 HERE = Path(__file__).parent
 
 
-def rows(seed_suffix: str, first: int, last: int) -> dict[str, dict[int, dict[float, dict]]]:
+Runs = dict[str, dict[int, dict[float, HeightResult]]]
+
+
+def rows(seed_suffix: str, first: int, last: int) -> Runs:
     """algorithm -> iteration -> riser height -> that height's result, for iterations first..last."""
-    out: dict[str, dict[int, dict[float, dict]]] = {}
+    out: Runs = {}
     for path in sorted(HERE.glob(f"evals/*-from1100-wstd0.2{seed_suffix}_mean_it*/eval.json")):
-        for result in json.loads(path.read_text())["results"]:
-            algo = result["method"].split(" (")[0]
-            iteration = Path(result["checkpoint"]).stem.removeprefix("model_")
-            if first <= int(iteration) <= last:
-                for height in result["heights"]:
-                    by_height = out.setdefault(algo, {}).setdefault(int(iteration), {})
-                    by_height[round(height["riser_height"], 2)] = height
+        for result in map(EvalResult.from_json, json.loads(path.read_text())["results"]):
+            algo = result.method.split(" (")[0]
+            iteration = int(Path(result.checkpoint).stem.removeprefix("model_"))
+            if first <= iteration <= last:
+                out.setdefault(algo, {}).setdefault(iteration, {}).update(
+                    {round(h.riser_height, 2): h for h in result.heights}
+                )
     return out
 
 
-def cell(height: dict) -> str:
-    lo, hi = height["interval"]
-    return (
-        f"{100 * height['success_rate']:.1f} [{100 * lo:.1f}, {100 * hi:.1f}] ({height['climbed']} / {height['falls']})"
-    )
+def cell(h: HeightResult) -> str:
+    lo, hi = h.interval
+    return f"{100 * h.success_rate:.1f} [{100 * lo:.1f}, {100 * hi:.1f}] ({h.climbed} / {h.falls})"
 
 
-def table(columns: dict[str, dict[int, dict[float, dict]]], heights: tuple[float, ...]) -> list[int]:
+def table(columns: Runs, heights: tuple[float, ...]) -> list[int]:
     """Print one row per iteration that every column has, and the means; the iterations."""
     iterations = sorted(set.intersection(*(set(c) for c in columns.values())))
     header = " | ".join(f"{name} {round(100 * h)} cm" for h in heights for name in columns)
@@ -45,7 +48,7 @@ def table(columns: dict[str, dict[int, dict[float, dict]]], heights: tuple[float
     for it in iterations:
         print(f"| {it} | " + " | ".join(cell(c[it][h]) for h in heights for c in columns.values()) + " |")
     means = [
-        f"{100 * statistics.mean(c[it][h]['success_rate'] for it in iterations):.1f}"
+        f"{100 * statistics.mean(c[it][h].success_rate for it in iterations):.1f}"
         for h in heights
         for c in columns.values()
     ]
@@ -54,10 +57,15 @@ def table(columns: dict[str, dict[int, dict[float, dict]]], heights: tuple[float
     return iterations
 
 
-def ahead(gated: dict[int, dict[float, dict]], other: dict[int, dict[float, dict]], iterations: list[int], name: str):
+def ahead(
+    gated: dict[int, dict[float, HeightResult]],
+    other: dict[int, dict[float, HeightResult]],
+    iterations: list[int],
+    name: str,
+):
     five = [(gated[it][0.05], other[it][0.05]) for it in iterations]
-    more = sum(g["success_rate"] > o["success_rate"] for g, o in five)
-    apart = sum(g["interval"][0] > o["interval"][1] for g, o in five)
+    more = sum(g.success_rate > o.success_rate for g, o in five)
+    apart = sum(g.interval[0] > o.interval[1] for g, o in five)
     print(f"5 cm, gated against {name}: ahead at {more} of {len(five)}, intervals apart at {apart}")
 
 
