@@ -52,8 +52,11 @@ def check(condition: bool, field: str, message: str) -> None:
         raise ConfigError(field, message)
 
 
-RISER_HEIGHT_RANGE = (0.05, 0.50)
-"""Riser heights [m] the stairs generator, the training terrain, evaluation and the sweeps accept."""
+RISER_HEIGHT_RANGE = (0.02, 0.50)
+"""Riser heights [m] the stairs generator, the training terrain and evaluation accept. Below the seeds' 5 cm so a
+terrain curriculum can start under a blind robot's foot clearance (``TerrainCfg.riser_range``)."""
+STEP_SEARCH_RANGE = (0.05, 0.50)
+"""Heights [m] the max-single-step search probes (the prior-knowledge seed's stairs: from 5 cm)."""
 TREAD_DEPTH_RANGE = (0.25, 0.50)
 """Tread depths [m] the stairs generator, the training terrain and evaluation accept."""
 

@@ -46,6 +46,7 @@ import numpy as np
 
 from newton_stairs.config import (
     RISER_HEIGHT_RANGE,
+    STEP_SEARCH_RANGE,
     TREAD_DEPTH_RANGE,
     EnvCfg,
     TerrainCfg,
@@ -820,8 +821,8 @@ class StepHeightSearch:
 
 def max_step_height(
     success_at: Callable[[float], float],
-    low: float = RISER_HEIGHT_RANGE[0],
-    high: float = RISER_HEIGHT_RANGE[1],
+    low: float = STEP_SEARCH_RANGE[0],
+    high: float = STEP_SEARCH_RANGE[1],
     tolerance: float = 0.01,
     threshold: float = 0.5,
 ) -> StepHeightSearch:

@@ -51,6 +51,7 @@ from typing import Literal
 from newton_stairs.config import (
     REPO_ROOT,
     RISER_HEIGHT_RANGE,
+    STEP_SEARCH_RANGE,
     TASKS,
     AlgoCfg,
     EnvCfg,
@@ -543,8 +544,8 @@ class SweepCfg:
     search: Literal["grid", "bisect"] = "grid"
     """grid: every height low, low + grid_step, ... high in one pass (one env: cheap on a GPU); bisect: a
     bisection of [low, high] to ``tolerance`` (one env per probe)."""
-    low: float = RISER_HEIGHT_RANGE[0]
-    high: float = RISER_HEIGHT_RANGE[1]
+    low: float = STEP_SEARCH_RANGE[0]
+    high: float = STEP_SEARCH_RANGE[1]
     grid_step: float = 0.05
     tolerance: float = 0.01
     threshold: float = 0.5

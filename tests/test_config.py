@@ -73,7 +73,7 @@ def test_heading_hold_names_the_field(kwargs, field, message):
     assert err.value.field == field and message in str(err.value)
 
 
-@pytest.mark.parametrize("value", [0.05, 0.2, 0.5])
+@pytest.mark.parametrize("value", [0.02, 0.05, 0.2, 0.5])
 def test_check_length_accepts_the_closed_range(value):
     check_length(value, RISER_HEIGHT_RANGE, "riser_height")
 
@@ -81,8 +81,8 @@ def test_check_length_accepts_the_closed_range(value):
 @pytest.mark.parametrize(
     "value, each, message",
     [
-        (0.049, False, "must be in [0.05, 0.50] m, got 0.049"),
-        (0.51, True, "each must be in [0.05, 0.50] m, got 0.51"),
+        (0.019, False, "must be in [0.02, 0.50] m, got 0.019"),
+        (0.51, True, "each must be in [0.02, 0.50] m, got 0.51"),
     ],
 )
 def test_check_length_names_the_field_and_the_bounds(value, each, message):
@@ -95,7 +95,7 @@ def test_terrain_ranges_use_the_shared_bounds():
     # one bound for the generator, the training terrain and evaluation: its edges pass, beyond them fails
     TerrainCfg(riser_range=RISER_HEIGHT_RANGE, tread_range=TREAD_DEPTH_RANGE, riser_heights=RISER_HEIGHT_RANGE)
     for kwargs, field in [
-        ({"riser_range": (0.04, 0.2)}, "terrain.riser_range"),
+        ({"riser_range": (0.01, 0.2)}, "terrain.riser_range"),
         ({"tread_range": (0.3, 0.55)}, "terrain.tread_range"),
         ({"riser_heights": (0.1, 0.6)}, "terrain.riser_heights"),
         ({"num_steps_choices": (1, 0)}, "terrain.num_steps_choices"),

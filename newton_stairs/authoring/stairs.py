@@ -24,7 +24,7 @@ ROOT = "Stairs"
 
 @dataclass(frozen=True)
 class StairsParams:
-    """A straight staircase. Lengths [m]. Valid ranges follow the seeds (risers 5-30 cm, treads 25-50 cm)."""
+    """A straight staircase. Lengths [m], within RISER_HEIGHT_RANGE and TREAD_DEPTH_RANGE (seeds: risers 5-30 cm)."""
 
     riser_height: float = 0.10
     tread_depth: float = 0.35

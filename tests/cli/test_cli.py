@@ -50,7 +50,7 @@ def test_author_all_reproduces_committed_assets(tmp_path):
         (["demo", "--scripted", "--seconds", "-1"], "error: --seconds must be > 0, got -1.0"),
         (["demo", "--episodes", "0"], "error: --episodes must be > 0, got 0"),
         (["demo", "--policy", "no-such-policy"], "error: --policy no shipped policy 'no-such-policy'"),
-        (["assets", "author", "stairs", "--riser-height", "0.01"], "error: --riser-height must be in [0.05, 0.50] m"),
+        (["assets", "author", "stairs", "--riser-height", "0.01"], "error: --riser-height must be in [0.02, 0.50] m"),
     ],
 )
 def test_bad_values_give_one_line_error_and_exit_2(argv, message, capsys):

@@ -124,7 +124,7 @@ def test_play_records_a_shipped_policy_as_usd(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("flag", "value", "message"),
     [
-        ("--riser-height", "0.6", "error: --riser-height must be in [0.05, 0.50] m, got 0.6"),
+        ("--riser-height", "0.6", "error: --riser-height must be in [0.02, 0.50] m, got 0.6"),
         ("--out", "ep.txt", "error: --out must end in .usda or .usd, got ep.txt"),
     ],
 )

@@ -43,6 +43,15 @@ def test_grid_centre_line_follows_the_segments_and_walls_rise_above_the_landing(
         )
 
 
+def test_a_low_first_rung_spaces_the_levels_from_it():
+    # a curriculum that starts under the seeds' 5 cm (a blind robot's foot clearance): levels linear from 2 cm
+    terrain = StairTerrain(TerrainCfg(riser_range=(0.02, 0.29), num_levels=4, num_steps=1))
+    np.testing.assert_allclose(terrain.riser_heights, [0.02, 0.11, 0.20, 0.29], atol=1e-6)
+    p = terrain.levels[0]
+    assert terrain.height_at(0, p.first_riser_x + 0.025, 0.0) == pytest.approx(0.02)
+    assert terrain.height_at(0, p.first_riser_x - 0.025, 0.0) == pytest.approx(0.0)
+
+
 def test_tables_hold_steps_then_walls_per_level():
     terrain = StairTerrain(TerrainCfg(riser_heights=(0.05, 0.20), wall_height=0.4))
     steps = len(terrain.template.segments())

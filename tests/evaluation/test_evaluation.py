@@ -562,7 +562,7 @@ def test_eval_cli_gate_trace(tmp_path, capsys):
         f"error: --gate-trace-height needs wheeled-stairs policies (no wheels: {tmp_path.name}/zero)"
     )
     assert main(["eval", "--checkpoint", str(zero), "--task", "wheeled-stairs", "--gate-trace-height", "0.6"]) == 2
-    assert "error: --gate-trace-height must be in [0.05, 0.50] m, got 0.6" in capsys.readouterr().err
+    assert "error: --gate-trace-height must be in [0.02, 0.50] m, got 0.6" in capsys.readouterr().err
 
 
 README = str(REPO_ROOT / "README.md")  # a file that is no policy
