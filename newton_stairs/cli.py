@@ -127,6 +127,7 @@ def train_cmd(
     heading_stiffness: float | None = None,
     train_num_steps: tuple[int, ...] | None = None,
     train_num_steps_per_world: bool = False,
+    train_riser_range: tuple[float, float] | None = None,
     gate_tau_up: tuple[float, float] | None = None,
     gate_tau_down: tuple[float, float] | None = None,
 ) -> int:
@@ -159,6 +160,9 @@ def train_cmd(
         train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
             (world index mod the number of counts), so the terrain curriculum moves each count's worlds on
             their own.
+        train_riser_range: Lowest and highest riser of the training terrain's curriculum, LOW HIGH [m]; default
+            the task's (wheeled 0.05 0.20, biped 0.05 0.30). A low first rung (0.02) starts the curriculum under
+            a blind robot's foot clearance. Evaluations keep their own heights.
         gate_tau_up: Ramp of gate_up (eq. 4) on a wheel's horizontal contact force, LOW HIGH in robot weights
             m g per wheel; default the task's (0.3 1.0). The gates weight gated-ppo-bc's BC loss (eq. 6).
         gate_tau_down: Ramp of gate_down (eq. 5) on a wheel's vertical contact force, LOW HIGH [m g per wheel];
@@ -194,11 +198,12 @@ def train_cmd(
     env_cfg = env_cfg_for(cfg)
     frame = env_cfg.commands.frame if command_frame is None else command_frame
     stiffness = env_cfg.commands.heading_stiffness if heading_stiffness is None else heading_stiffness
-    check_training_variant(frame, stiffness, train_num_steps, train_num_steps_per_world)
+    check_training_variant(frame, stiffness, train_num_steps, train_num_steps_per_world, train_riser_range)
     check_gates(gate_tau_up, gate_tau_down)
     gated = "gate_tau_up" if gate_tau_up else "gate_tau_down" if gate_tau_down else None
     check(gated is None or task != "biped-stairs", str(gated), "needs a wheeled task")
-    env_cfg = with_training_stairs(with_commands(env_cfg, frame, stiffness), train_num_steps, train_num_steps_per_world)
+    env_cfg = with_commands(env_cfg, frame, stiffness)
+    env_cfg = with_training_stairs(env_cfg, train_num_steps, train_num_steps_per_world, train_riser_range)
     run = train(cfg, env_cfg=with_gates(env_cfg, gate_tau_up, gate_tau_down))
     print(f"run folder: {run}")
     return 0
@@ -494,6 +499,7 @@ def reproduce_contact_guided_cmd(
     heading_stiffness: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
     train_num_steps_per_world: bool = False,
+    train_riser_range: tuple[float, float] | None = None,
     gate_tau_up: tuple[float, float] | None = None,
     gate_tau_down: tuple[float, float] | None = None,
     algo_cfg: AlgoCfg = DEFAULT_ALGO,
@@ -528,6 +534,8 @@ def reproduce_contact_guided_cmd(
         train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
             (world index mod the number of counts), so the terrain curriculum moves each count's worlds on
             their own.
+        train_riser_range: Lowest and highest riser of every training run's curriculum, teacher and students
+            alike, LOW HIGH [m]; default the preset's 0.05 0.20. The evaluation keeps its own heights.
         gate_tau_up: Ramp of gate_up (eq. 4) in the students' runs, LOW HIGH [m g per wheel]; default the
             preset's (0.3 1.0).
         gate_tau_down: Ramp of gate_down (eq. 5) in the students' runs, LOW HIGH [m g per wheel]; default the
@@ -554,6 +562,7 @@ def reproduce_contact_guided_cmd(
         heading_stiffness=heading_stiffness,
         train_num_steps=train_num_steps,
         train_num_steps_per_world=train_num_steps_per_world,
+        train_riser_range=train_riser_range,
         gate_tau_up=gate_tau_up,
         gate_tau_down=gate_tau_down,
     )
@@ -595,6 +604,7 @@ def _sweep(
     heading_stiffness: float,
     train_num_steps: tuple[int, ...] | None,
     train_num_steps_per_world: bool,
+    train_riser_range: tuple[float, float] | None,
     algo_cfg: AlgoCfg,
 ) -> int:
     from newton_stairs.experiments import SweepCfg, sweep_perception
@@ -623,6 +633,7 @@ def _sweep(
         heading_stiffness=heading_stiffness,
         train_num_steps=train_num_steps,
         train_num_steps_per_world=train_num_steps_per_world,
+        train_riser_range=train_riser_range,
     )
     return sweep_perception(cfg)
 
@@ -658,6 +669,9 @@ _SWEEP_ARGS = """
         train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
             (world index mod the number of counts), so the terrain curriculum moves each count's worlds on
             their own.
+        train_riser_range: Lowest and highest riser of the training terrain's curriculum, LOW HIGH [m]; default
+            the preset's 0.05 0.30. A low first rung (0.02) starts the curriculum under the blind biped's foot
+            clearance. The probes keep their own heights.
         algo_cfg: PPO settings of the training runs; the seed's symmetry (mirror) loss is on
             (--algo-cfg.no-symmetry turns it off).
 """
@@ -687,6 +701,7 @@ def sweep_perception_cmd(
     heading_stiffness: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
     train_num_steps_per_world: bool = False,
+    train_riser_range: tuple[float, float] | None = None,
     algo_cfg: AlgoCfg = BIPED_ALGO,
 ) -> int:
     """Per height-scan length P_x: trains biped-stairs (PPO), then its max single step, cost of transport and
@@ -723,6 +738,7 @@ def reproduce_prior_knowledge_cmd(
     heading_stiffness: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
     train_num_steps_per_world: bool = False,
+    train_riser_range: tuple[float, float] | None = None,
     algo_cfg: AlgoCfg = BIPED_ALGO,
 ) -> int:
     """The prior-knowledge seed's comparison: the biped without the height scan (P_x = 0) and with the

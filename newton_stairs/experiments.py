@@ -279,10 +279,25 @@ def _train_process(cfg: TrainCfg, env_cfg: EnvCfg | None, log: str, threads: int
 
 
 def check_training_variant(
-    command_frame: str, heading_stiffness: float, train_num_steps: tuple[int, ...] | None, per_world: bool
+    command_frame: str,
+    heading_stiffness: float,
+    train_num_steps: tuple[int, ...] | None,
+    per_world: bool,
+    riser_range: tuple[float, float] | None = None,
 ) -> None:
-    """The pipelines' --command-frame, --heading-stiffness, --train-num-steps and --train-num-steps-per-world;
-    a ConfigError names the flag."""
+    """The pipelines' --command-frame, --heading-stiffness, --train-num-steps, --train-num-steps-per-world and
+    --train-riser-range; a ConfigError names the flag."""
+    lo, hi = RISER_HEIGHT_RANGE
+    check(
+        riser_range is None
+        or (
+            len(riser_range) == 2
+            and all(map(math.isfinite, riser_range))
+            and lo <= riser_range[0] <= riser_range[1] <= hi
+        ),
+        "train_riser_range",
+        f"must be LOW HIGH with {lo:.2f} <= LOW <= HIGH <= {hi:.2f} m (None: the preset's), got {riser_range}",
+    )
     check(
         train_num_steps is None
         or (
@@ -312,16 +327,24 @@ def with_commands(env_cfg: EnvCfg, command_frame: str, heading_stiffness: float)
     return dataclasses.replace(env_cfg, commands=commands)
 
 
-def with_training_stairs(env_cfg: EnvCfg, train_num_steps: tuple[int, ...] | None, per_world: bool) -> EnvCfg:
+def with_training_stairs(
+    env_cfg: EnvCfg,
+    train_num_steps: tuple[int, ...] | None,
+    per_world: bool,
+    riser_range: tuple[float, float] | None = None,
+) -> EnvCfg:
     """``env_cfg`` on training staircases of ``train_num_steps`` risers (None: unchanged): one count, or several
     drawn at each reset (``TerrainCfg.num_steps_choices``) or kept per world (``per_world``); the top landing
-    lengthened to last the episode."""
-    if train_num_steps is None:
+    lengthened to last the episode. ``riser_range``: the curriculum's lowest and highest riser
+    (``TerrainCfg.riser_range``; None: unchanged)."""
+    if train_num_steps is None and riser_range is None:
         return env_cfg
-    counts = tuple(train_num_steps)
-    steps = {"num_steps": counts[0]} if len(counts) == 1 else {"num_steps_choices": counts}
-    if per_world:
-        steps["num_steps_per_world"] = True
+    steps: dict = {} if riser_range is None else {"riser_range": tuple(riser_range)}
+    if train_num_steps is not None:
+        counts = tuple(train_num_steps)
+        steps |= {"num_steps": counts[0]} if len(counts) == 1 else {"num_steps_choices": counts}
+        if per_world:
+            steps["num_steps_per_world"] = True
     terrain = dataclasses.replace(env_cfg.terrain, **steps)
     return with_long_landing(dataclasses.replace(env_cfg, terrain=terrain))
 
@@ -381,6 +404,9 @@ class ReproduceCfg:
     at each reset (``TerrainCfg.num_steps_choices``). The evaluation keeps its own staircase."""
     train_num_steps_per_world: bool = False
     """With several train_num_steps: each world keeps one count for the run (``TerrainCfg.num_steps_per_world``)."""
+    train_riser_range: tuple[float, float] | None = None
+    """Lowest and highest riser of every training run's terrain curriculum [m] (``TerrainCfg.riser_range``), the
+    landing lengthened to last the episode; None: the preset's."""
     gate_tau_up: tuple[float, float] | None = None
     """Ramp of gate_up (eq. 4) in the students' envs, (low, high) [m g per wheel]; None: the preset's (``GateCfg``).
     The teacher's run, which has no BC loss, keeps the preset's."""
@@ -390,7 +416,11 @@ class ReproduceCfg:
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
         check_training_variant(
-            self.command_frame, self.heading_stiffness, self.train_num_steps, self.train_num_steps_per_world
+            self.command_frame,
+            self.heading_stiffness,
+            self.train_num_steps,
+            self.train_num_steps_per_world,
+            self.train_riser_range,
         )
         check_gates(self.gate_tau_up, self.gate_tau_down)
         check(
@@ -488,11 +518,12 @@ def _variant_env(cfg: ReproduceCfg, task: str, seed: int) -> EnvCfg | None:
     task only); None (the task preset's, as the runner builds it) when the variant is the default, so such runs
     stay as they were before it existed."""
     gates = (cfg.gate_tau_up, cfg.gate_tau_down) if task == "wheeled-stairs" else (None, None)
-    if (cfg.command_frame, cfg.heading_stiffness, cfg.train_num_steps, *gates) == ("world", 0.0, None, None, None):
+    variant = (cfg.command_frame, cfg.heading_stiffness, cfg.train_num_steps, cfg.train_riser_range, *gates)
+    if variant == ("world", 0.0, None, None, None, None):
         return None
     env_cfg = dataclasses.replace(TASKS[task](), num_envs=cfg.num_envs, seed=seed)
     env_cfg = with_commands(env_cfg, cfg.command_frame, cfg.heading_stiffness)
-    env_cfg = with_training_stairs(env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world)
+    env_cfg = with_training_stairs(env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world, cfg.train_riser_range)
     return with_gates(env_cfg, *gates)
 
 
@@ -571,11 +602,19 @@ class SweepCfg:
     train_num_steps_per_world: bool = False
     """With several train_num_steps: each world keeps one count for the run (``TerrainCfg.num_steps_per_world``),
     so the terrain curriculum moves each count's worlds on their own."""
+    train_riser_range: tuple[float, float] | None = None
+    """Lowest and highest riser of the training terrain's curriculum [m] (``TerrainCfg.riser_range``), the landing
+    lengthened to last the episode; None: the preset's (0.05, 0.30). A low first rung (0.02) starts the
+    curriculum under the blind biped's foot clearance. The probes keep their own heights."""
 
     def __post_init__(self):
         check(self.jobs >= 1, "jobs", f"must be >= 1, got {self.jobs}")
         check_training_variant(
-            self.command_frame, self.heading_stiffness, self.train_num_steps, self.train_num_steps_per_world
+            self.command_frame,
+            self.heading_stiffness,
+            self.train_num_steps,
+            self.train_num_steps_per_world,
+            self.train_riser_range,
         )
         check(len(self.px) > 0, "px", "needs at least one P_x")
         check(len(set(self.px)) == len(self.px), "px", f"must not repeat a value, got {self.px}")
@@ -666,7 +705,9 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
 
     def train(px: float) -> TrainStage:
         env_cfg = dataclasses.replace(task(px), num_envs=cfg.num_envs, seed=cfg.seed)
-        env_cfg = with_training_stairs(env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world)
+        env_cfg = with_training_stairs(
+            env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world, cfg.train_riser_range
+        )
         train_cfg = TrainCfg(
             task="biped-stairs",
             algo="ppo",
@@ -704,6 +745,7 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
         counts = cfg.train_num_steps
         common |= {} if counts is None else {"train_num_steps": counts[0] if len(counts) == 1 else list(counts)}
         common |= {"train_num_steps_per_world": True} if cfg.train_num_steps_per_world else {}
+        common |= {} if cfg.train_riser_range is None else {"train_riser_range": list(cfg.train_riser_range)}
 
         def measure(spec=spec):
             if cfg.search == "bisect":

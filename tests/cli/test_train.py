@@ -37,7 +37,7 @@ def test_training_variant_flags_reach_the_run(tmp_path):
     """--command-frame base --heading-stiffness 0.5 --train-num-steps 1 2 --train-num-steps-per-world: the run
     trains in the base frame with the heading hold, on one or two risers kept per world, on a landing that lasts
     a 20 s episode at 1 m/s (20 m - 1.5 m to the riser + 1 m); --train-num-steps 1 alone keeps the task's
-    commands."""
+    commands; --train-riser-range 0.02 0.2 the curriculum's risers."""
     run = tmp_path / "teacher"
     flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", "1", "2"]
     assert (
@@ -48,10 +48,13 @@ def test_training_variant_flags_reach_the_run(tmp_path):
     terrain = env["terrain"]
     assert (terrain["num_steps_choices"], terrain["num_steps_per_world"], terrain["top_length"]) == ([1, 2], True, 19.5)
     single = tmp_path / "single"
-    assert main(["train", "--algo", "teacher", "--run-dir", str(single), *SMALL, "--train-num-steps", "1"]) == 0
+    assert terrain["riser_range"] == [0.05, 0.2]  # the task's curriculum risers
+    flags = ["--train-num-steps", "1", "--train-riser-range", "0.02", "0.2"]
+    assert main(["train", "--algo", "teacher", "--run-dir", str(single), *SMALL, *flags]) == 0
     env = json.loads((single / "config.json").read_text())["env"]
     assert (env["commands"]["frame"], env["commands"]["heading_stiffness"]) == ("world", 0.0)
     assert (env["terrain"]["num_steps"], env["terrain"]["num_steps_choices"]) == (1, [])
+    assert env["terrain"]["riser_range"] == [0.02, 0.2]  # a first rung under the seeds' 5 cm
 
 
 def test_resume_continues_the_iteration_count(tmp_path, teacher_run, capsys):
@@ -192,6 +195,10 @@ def test_wheel_init_noise_std_is_set_once_per_run(teacher_run, tmp_path, capsys)
         (["train", "--heading-stiffness", "-1"], "error: --heading-stiffness must be >= 0 (0: off), got -1.0"),
         (["train", "--train-num-steps", "0"], "error: --train-num-steps must be riser counts >= 1"),
         (["train", "--train-num-steps-per-world"], "error: --train-num-steps-per-world needs two or more"),
+        (
+            ["train", "--train-riser-range", "0.01", "0.2"],
+            "error: --train-riser-range must be LOW HIGH with 0.02 <= LOW <= HIGH <= 0.50 m",
+        ),
         (["train", "--gate-tau-down", "0.4", "0.1"], "error: --gate-tau-down must be LOW HIGH with 0 <= LOW < HIGH"),
         (["train", "--task", "biped-stairs", "--gate-tau-up", "0.2", "0.5"], "error: --gate-tau-up needs a wheeled"),
     ],

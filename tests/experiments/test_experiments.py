@@ -71,11 +71,12 @@ def test_reproduce_training_variant_reaches_every_run(tmp_path, capsys):
     """--command-frame base --heading-stiffness 0.5 --train-num-steps 1 3 --train-num-steps-per-world train the
     teacher and every student in the base frame with the heading hold, on one or three risers kept per world,
     the landing long enough for a 20 s episode at 1 m/s (20 m - 1.5 m to the riser + 1 m); the students' teacher
-    reads its command in the base frame too; the evaluation keeps its five-riser staircase. --gate-tau-down
-    0.1 0.4 reaches the students' runs; the teacher keeps the preset's ramp."""
+    reads its command in the base frame too; the evaluation keeps its five-riser staircase and its heights.
+    --gate-tau-down 0.1 0.4 reaches the students' runs; the teacher keeps the preset's ramp. --train-riser-range
+    0.02 0.15 sets every run's curriculum risers."""
     argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--riser-heights", "0.05"]
     flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", "1", "3"]
-    flags += ["--gate-tau-down", "0.1", "0.4"]
+    flags += ["--gate-tau-down", "0.1", "0.4", "--train-riser-range", "0.02", "0.15"]
     assert main([*argv, *TINY, *flags, "--train-num-steps-per-world"]) == 0
     assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "ran")
     for run in ("teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0"):
@@ -87,11 +88,12 @@ def test_reproduce_training_variant_reaches_every_run(tmp_path, capsys):
             True,
             19.5,
         ), run
+        assert terrain["riser_range"] == [0.02, 0.15], run
         assert env["hold_wheels"] == (run == "teacher")
         assert env["teacher_command_frame"] == (None if run in ("teacher", "ppo/seed0") else "base"), run
         assert env["gates"] == {"tau_up": [0.3, 1.0], "tau_down": [0.6, 1.5] if run == "teacher" else [0.1, 0.4]}
     results = json.loads((tmp_path / "eval" / "eval.json").read_text())["results"]
-    assert all(r["settings"]["num_steps"] == 5 for r in results)
+    assert all(r["settings"]["num_steps"] == 5 and [h["riser_height"] for h in r["heights"]] == [0.05] for r in results)
 
 
 def test_second_invocation_skips_every_stage(reproduced):
@@ -259,7 +261,7 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("counts", "num_steps", "choices", "key", "symmetry"),
     [
-        (["1"], 1, [], 1, []),
+        (["1", "--train-riser-range", "0.02", "0.3"], 1, [], 1, []),
         (["1", "3"], 5, [1, 3], [1, 3], ["--algo-cfg.no-symmetry"]),
         (["1", "3", "--train-num-steps-per-world"], 5, [1, 3], [1, 3], []),
     ],
@@ -285,7 +287,10 @@ def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys, co
     assert (terrain["num_steps"], terrain["num_steps_choices"], terrain["top_length"]) == (num_steps, choices, 29.5)
     per_world = "--train-num-steps-per-world" in counts
     assert terrain["num_steps_per_world"] == per_world
+    low_rung = "--train-riser-range" in counts  # the curriculum from 2 cm, in the run and in its results' key
+    assert terrain["riser_range"] == ([0.02, 0.3] if low_rung else [0.05, 0.3])
     measured = json.loads((tmp_path / "report" / "px0.75.json").read_text())
+    assert measured.get("train_riser_range") == ([0.02, 0.3] if low_rung else None)
     assert (measured["command_frame"], measured["heading_stiffness"]) == ("base", 0.5)
     assert measured["train_num_steps"] == key
     assert measured.get("train_num_steps_per_world", False) == per_world  # keyed only when on
@@ -298,7 +303,7 @@ def test_sweep_command_frame_reaches_the_run_and_its_probes(tmp_path, capsys, co
     assert statuses == {"train/px0.75": "skipped", "measure/px0.75": "ran", "cot/px0.75": "ran", "trace/px0.75": "ran"}
     measured = json.loads((tmp_path / "report" / "px0.75.json").read_text())
     assert measured["command_frame"] == "world" and "heading_stiffness" not in measured
-    assert "train_num_steps" not in measured
+    assert "train_num_steps" not in measured and "train_riser_range" not in measured
 
 
 def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
@@ -337,6 +342,8 @@ def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
         (["reproduce", "contact-guided", "--train-num-steps-per-world"], "--train-num-steps-per-world"),
         (["reproduce", "contact-guided", "--gate-tau-up", "-0.1", "1"], "--gate-tau-up"),
         (["reproduce", "contact-guided", "--gate-tau-down", "0.5", "0.5"], "--gate-tau-down"),
+        (["sweep", "perception", "--train-riser-range", "0.01", "0.3"], "--train-riser-range"),
+        (["reproduce", "contact-guided", "--train-riser-range", "0.2", "0.1"], "--train-riser-range"),
     ],
 )
 def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):
