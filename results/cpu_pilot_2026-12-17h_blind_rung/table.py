@@ -16,12 +16,22 @@ HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE.parent / "cpu_pilot_2026-12-17e_gate"))
 from training_means import window_means  # noqa: E402
 
-RUNS = {"start": "GPU it. 2525 (the start)", "rung02": "first rung 0.02 m", "rung05": "first rung 0.05 m (control)"}
+RUNS = {
+    "start": "GPU it. 2525 (the start)",
+    "rung02": "first rung 0.02 m",
+    **{f"rung02-{it}": "first rung 0.02 m, continued" for it in (3550, 3650, 3724)},
+    "rung05": "first rung 0.05 m (control)",
+}
 KEYS = ("/episode/success", "/terrain/level", "/terrain/riser_height")
-WINDOWS = ((2526, 2575), (2726, 2775), (2926, 2975), (3126, 3175), (3275, 3324))
+WINDOWS = ((2526, 2575), (2726, 2775), (2926, 2975), (3126, 3175), (3275, 3324), (3475, 3524), (3675, 3724))
+LOGS = {
+    "first rung 0.02 m": ("train_rung0.02_it2526-3324", "train_rung0.02_it3325-3724"),
+    "first rung 0.05 m (control)": ("train_rung0.05_it2526-3324",),
+}
 LEVELS = {
     "GPU it. 2525 (the start)": HERE.parent / "campaign_2026-12-17e_h100/checkpoints/px0/model_2525.pt",
     "first rung 0.02 m, it. 3324": HERE / "checkpoints/px0-rung0.02/model_3324.pt",
+    "first rung 0.02 m, it. 3724": HERE / "checkpoints/px0-rung0.02/model_3724.pt",
     "first rung 0.05 m, it. 3324": HERE / "checkpoints/px0-rung0.05/model_3324.pt",
 }
 
@@ -49,14 +59,18 @@ for part, title in (("single", "Single step"), ("five", "Five-riser staircase"))
 
 print("\nTraining (logged means over the iterations of each window)\n")
 print("| run | iterations | " + " | ".join(KEYS) + " |\n|---|---|" + "---|" * len(KEYS))
-for label in ("rung02", "rung05"):
-    log = HERE / "logs" / f"train_rung0.{label[-2:]}_it2526-3324.log.gz"
-    for lo, hi, means in window_means(log, WINDOWS, KEYS):
-        print(f"| {RUNS[label]} | {lo}-{hi} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
+for name, logs in LOGS.items():
+    for log in logs:
+        path = HERE / "logs" / f"{log}.log.gz"
+        if path.is_file():
+            for lo, hi, means in window_means(path, WINDOWS, KEYS):
+                print(f"| {name} | {lo}-{hi} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
 
 print("\nCurriculum levels per riser count (world index mod 3 -> 1, 2, 5 risers)\n")
 print("| checkpoint | risers | mean level | worlds at level 0, 1, ..., 9 | level risers [m] |\n|---|---|---|---|---|")
 for label, path in LEVELS.items():
+    if not path.is_file():
+        continue
     terrain = json.loads((path.parent / "config.json").read_text())["env"]["terrain"]
     heights = np.linspace(*terrain["riser_range"], terrain["num_levels"])
     levels = np.asarray(
