@@ -3,6 +3,10 @@
 - ``detect_nonfinite``: per world, 1 if any of base pose, base velocity, joint_q, joint_qd is NaN/inf. The
   env resets those worlds and counts them; this is the check that makes the other kernels' NaN policies
   safe.
+- ``count_solver_overflows``: ``overflow_count[0] +=`` the number of worlds whose solver overflow bitmask
+  (SolverMuJoCo's ``OVERFLOW`` observable) has any of ``bits`` set (the scene's: the capacity bits, contacts or
+  constraint rows past a buffer and dropped, not the iteration limits); called after every substep it counts
+  overflowing world-substeps, a running total the env logs.
 - ``compute_fall``: fallen if tilted beyond ``max_tilt`` (from projected gravity z), the base is lower than
   ``min_base_height`` above the terrain under it, or (optionally) a forbidden body touches anything.
   NaN policy: a non-finite pose counts as fallen (terminate rather than continue on garbage).
@@ -72,6 +76,24 @@ def detect_nonfinite_kernel(
         if not wp.isfinite(joint_qd[world, j]):
             bad = True
     nonfinite[world] = wp.where(bad, 1, 0)
+
+
+@wp.kernel(enable_backward=False)
+def count_solver_overflows_kernel(
+    overflow: wp.array[wp.int32],
+    bits: wp.int32,
+    # outputs (accumulated in place)
+    overflow_count: wp.array[wp.int32],
+):
+    """Adds 1 to ``overflow_count[0]`` where the world's overflow bitmask has any of ``bits`` set.
+
+    Launch with dim=(world_count,).
+    overflow: (world_count,) int32 bitmask (SolverMuJoCo.OverflowBits). bits: the bits that count.
+    overflow_count: (1,) int32 running total.
+    """
+    world = wp.tid()
+    if (overflow[world] & bits) != 0:
+        wp.atomic_add(overflow_count, 0, 1)
 
 
 @wp.kernel(enable_backward=False)
@@ -305,6 +327,28 @@ def detect_nonfinite(
         inputs=[base_pose, base_vel, joint_q, joint_qd, mask],
         outputs=[nonfinite],
         device=device,
+    )
+
+
+def count_solver_overflows(overflow: wp.array, overflow_count: wp.array, *, bits: int = -1) -> None:
+    """``overflow_count[0] +=`` the number of worlds whose ``overflow`` bitmask has any of ``bits`` set.
+
+    overflow: ``wp.array[wp.int32]`` (world_count,) (SolverMuJoCo's ``Observables.overflow``, reset by every
+    solver step). overflow_count: ``wp.array[wp.int32]`` (1,), on the same device, accumulated in place.
+    bits: an int32 bit pattern (a Python int in [-2**31, 2**31)); -1, the default: every bit.
+    """
+    (world_count,) = check_array("overflow", overflow, wp.int32, (None,))
+    check_array("overflow_count", overflow_count, wp.int32, (1,), overflow.device)
+    if isinstance(bits, bool) or not isinstance(bits, int) or not -(2**31) <= bits < 2**31:
+        raise ValueError(f"bits: must be an int32 bit pattern (an int in [-2**31, 2**31)), got {bits!r}")
+    if world_count == 0:
+        return
+    wp.launch(
+        count_solver_overflows_kernel,
+        dim=world_count,
+        inputs=[overflow, bits],
+        outputs=[overflow_count],
+        device=overflow.device,
     )
 
 

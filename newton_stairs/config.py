@@ -101,7 +101,7 @@ class SimCfg:
     nconmax: int | None = None
     """MuJoCo contact capacity per world; None lets Newton size it from the model."""
     njmax: int | None = None
-    """MuJoCo constraint-row capacity per world; None lets Newton size it."""
+    """MuJoCo constraint-row capacity per world; None: ``scene.DEFAULT_NJMAX`` for its robot, else Newton sizes it."""
     use_graph: bool = True
     """Capture the substep loop as a graph (CUDA graph on GPU, Warp CPU graph on CPU)."""
 

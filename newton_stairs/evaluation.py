@@ -710,9 +710,13 @@ class EvalResult:
     """The resolved evaluation setting (env size, episode length, commands, terrain, seed, device)."""
     episodes: dict = field(default_factory=dict, repr=False, compare=False)
     """Per-episode arrays (``EpisodeRecorder.table`` + level); not written to eval.json."""
+    solver_overflows: int | None = None
+    """World-substeps of the episodes in which a solver or collision buffer overflowed (contacts or constraint
+    rows dropped, ``scene.solver_overflows``); 0 in a sound evaluation; None in a report written before it was
+    counted."""
 
     def to_json(self) -> dict:
-        out = {k: getattr(self, k) for k in ("name", "method", "task", "checkpoint", "settings")}
+        out = {k: getattr(self, k) for k in ("name", "method", "task", "checkpoint", "settings", "solver_overflows")}
         out["heights"] = [dataclasses.asdict(h) | {"interval": list(h.interval)} for h in self.heights]
         return out
 
@@ -724,7 +728,7 @@ class EvalResult:
             HeightResult(**({k: v for k, v in h.items() if k in fields} | {"interval": tuple(h["interval"])}))
             for h in row["heights"]
         )
-        keys = ("name", "method", "task", "checkpoint", "settings")
+        keys = ("name", "method", "task", "checkpoint", "settings", "solver_overflows")
         return cls(heights=heights, **{k: row.get(k, {} if k == "settings" else None) for k in keys})
 
 
@@ -756,7 +760,14 @@ def evaluate_policies(
             policy = load_policy(spec.checkpoint, env, sample=cfg.sample_actions)
         if cfg.sample_actions:
             torch.manual_seed(cfg.seed)  # every policy draws its action noise from the same seeded stream
+        overflows_before = int(env.scene.solver_overflows.numpy()[0])
         episodes = run_episodes(env, policy, levels, quotas, cfg.seed)
+        overflows = int(env.scene.solver_overflows.numpy()[0]) - overflows_before
+        if overflows and progress is not None:
+            progress(
+                f"warning: {spec.name}: {overflows} world-substeps overflowed a solver buffer (contacts or "
+                "constraint rows dropped); raise sim.njmax / sim.nconmax of its task"
+            )
         heights = tuple(
             HeightResult.from_episodes(h, {k: v[episodes["level"] == i] for k, v in episodes.items()})
             for i, h in enumerate(cfg.riser_heights)
@@ -784,6 +795,7 @@ def evaluate_policies(
                 checkpoint=None if spec.checkpoint is None else str(spec.checkpoint),
                 settings=settings,
                 episodes=episodes,
+                solver_overflows=overflows,
             )
         )
     return results
@@ -1227,6 +1239,14 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
                 f"| {_pct(h.interval[0])}-{_pct(h.interval[1])} | {h.climbed} | {h.falls} | {h.nonfinite} | {climb} "
                 f"| {cot} |"
             )
+    overflowed = [f"{r.name} ({r.solver_overflows})" for r in results if r.solver_overflows]
+    if overflowed:
+        lines += [
+            "",
+            "A solver buffer overflowed (contacts or constraint rows dropped) in these policies' world-substeps: "
+            + ", ".join(overflowed)
+            + ".",
+        ]
     return "\n".join(lines) + "\n"
 
 

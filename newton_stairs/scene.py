@@ -26,6 +26,12 @@ CONTACT_SHAPES = {"wheeled_biped": "*_wheel_link/*", "biped": "*_foot_link/*"}
 """Shapes whose contact forces the scene senses, per robot kind (two per robot, left first)."""
 FORBIDDEN_SHAPES = ["*/base/*", "*_thigh_link/*"]
 """Shapes that must not touch anything: base, then left and right thigh."""
+DEFAULT_NJMAX = {"biped": 128}
+"""Constraint rows per world MuJoCo Warp gets where ``sim.njmax`` is None, per robot kind (others: Newton's sizing).
+
+Newton sizes the biped's rows at 64 (MuJoCo Warp's default for a scene without height fields); rows past
+``njmax`` are dropped, so a foot loses contacts. The 12-17e scan biped on a 2 cm first rung peaked at 72
+(``tools/solver_capacity.py``); the wheeled biped at 24, under its 64."""
 HOLD_STIFFNESS = 200.0
 """[N m/rad] of a held joint (a wheel locked for the teacher task)."""
 HOLD_DAMPING = 5.0
@@ -105,7 +111,7 @@ class Scene:
             ls_iterations=s.ls_iterations,
             enable_multiccd=s.enable_multiccd,
             nconmax=s.nconmax,
-            njmax=s.njmax,
+            njmax=s.njmax if s.njmax is not None else DEFAULT_NJMAX.get(robot.kind),
             use_mujoco_contacts=True,
         )
         self.state_0 = self.model.state()
@@ -126,8 +132,18 @@ class Scene:
             if forbidden_contacts
             else None
         )
-        kinds = set(self.sensor.solver_observable_kinds) | {self.solver.ObservableKind.QFRC_ACTUATOR}
+        kinds = set(self.sensor.solver_observable_kinds) | {
+            self.solver.ObservableKind.QFRC_ACTUATOR,
+            self.solver.ObservableKind.OVERFLOW,
+        }
         self.observables = self.solver.observables(kinds=kinds, contacts=self.contacts)
+        self.solver_overflows = wp.zeros(1, dtype=wp.int32, device=self.device)
+        """(1,) int32 running count of world-substeps in which a solver or collision buffer overflowed (contacts
+        or constraint rows dropped, an EPA horizon cut short: raise ``sim.njmax`` / ``sim.nconmax``)."""
+        from mujoco_warp import OverflowType
+
+        # every bit but the solver's iteration limits (a step that did not converge dropped nothing)
+        self._capacity_bits = ~int(OverflowType.ITERATIONS | OverflowType.LS_ITERATIONS)
         t3 = time.perf_counter()
         self.graph = None
         if s.use_graph:
@@ -136,6 +152,7 @@ class Scene:
                 self._simulate()
             self.graph = capture.graph
             self.reset_state()
+            self.solver_overflows.zero_()  # the warm-up's substeps are not the run's
         t4 = time.perf_counter()
         self.build_times = BuildTimes(t1 - t0, t2 - t1, t3 - t2, t4 - t3)
 
@@ -182,9 +199,12 @@ class Scene:
         newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
 
     def _simulate(self) -> None:
+        from newton_stairs.kernels.metrics import count_solver_overflows
+
         dt = self.sim.physics_dt
         for _ in range(self.sim.decimation):
             self.solver.step(self.state_0, self.state_1, self.control, self.contacts, dt, observables=self.observables)
+            count_solver_overflows(self.observables.overflow, self.solver_overflows, bits=self._capacity_bits)
             self.state_0, self.state_1 = self.state_1, self.state_0
         if self.sim.decimation % 2:
             # An odd substep count leaves the result in the other buffer; copy so every replay of the

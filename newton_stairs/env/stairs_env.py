@@ -279,6 +279,7 @@ class StairsEnv(VecEnv):
         self._log_views = {name: wp.to_torch(getattr(self, name)) for name in views}
         self._log_views["riser_heights"] = torch.as_tensor(self.terrain.riser_heights, device=self.device)
         self._log_views["lane_num_steps"] = torch.as_tensor(self.terrain.lane_num_steps, device=self.device)
+        self._log_views["solver_overflows"] = wp.to_torch(self.scene.solver_overflows)
         self._bc_views = [wp.to_torch(bufs["bc_weight"]) for bufs in self.obs_sets if "bc_weight" in bufs]
 
         # --- first reset of every world, then capture the step -------------------------------------
@@ -296,6 +297,7 @@ class StairsEnv(VecEnv):
             # start training from a clean reset of every world
             self.reset_mask.fill_(1)
             self._reset_and_observe()
+            self.scene.solver_overflows.zero_()  # the capture's steps are not the run's
 
     # =============================================================================================
     # rsl-rl VecEnv interface
@@ -671,6 +673,7 @@ class StairsEnv(VecEnv):
             gates = self._bc_views[self.parity].mean(0)
             log["/gates/w"], log["/gates/up"], log["/gates/down"] = gates[0], gates[1], gates[2]
         log["/health/nan_resets"] = t["nan_resets"].float().sum()
+        log["/health/solver_overflows"] = t["solver_overflows"].float().sum()
         log["/episode/terminated_per_step"] = t["terminated"].mean()
         log["/commands/lin_vel_x_lo"], log["/commands/lin_vel_x_hi"] = t["command_range"][0], t["command_range"][1]
         return log

@@ -52,6 +52,8 @@ def test_reset_and_50_steps_are_finite(envs, task):
     assert extras["time_outs"].shape == (env.num_envs,)
     assert all(k.startswith("/") for k in extras["log"])
     assert all(torch.isfinite(torch.as_tensor(v)).all() for v in extras["log"].values())
+    # no capacity overflow (contacts or constraint rows dropped) in 50 steps of random actions
+    assert extras["log"]["/health/solver_overflows"] == 0 == env.scene.solver_overflows.numpy()[0]
 
 
 def test_observation_and_action_sizes_follow_config(envs):

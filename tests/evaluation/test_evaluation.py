@@ -14,8 +14,10 @@ from newton_stairs.config import REPO_ROOT, ConfigError, TerrainCfg, wheeled_sta
 from newton_stairs.evaluation import (
     EpisodeRecorder,
     EvalCfg,
+    EvalResult,
     HeightResult,
     classify_episode,
+    format_markdown,
     max_step_height,
     reset_all_worlds,
     wilson_interval,
@@ -430,6 +432,7 @@ def test_eval_cli_writes_the_report_for_run_checkpoints_and_torchscript(tmp_path
     assert names == ["ppo/run/model_0", "ppo/run", f"{tmp_path.name}/zero"]
     for result in report["results"]:
         assert result["task"] == "wheeled-stairs" and result["settings"]["num_envs"] == 2
+        assert result["solver_overflows"] == 0
         assert [h["riser_height"] for h in result["heights"]] == [0.05, 0.10]
         for h in result["heights"]:
             assert h["trials"] == 3  # one world per height, three episodes each
@@ -441,6 +444,7 @@ def test_eval_cli_writes_the_report_for_run_checkpoints_and_torchscript(tmp_path
 
     markdown = (out / "eval.md").read_text()
     assert "| policy | 5 cm | 10 cm |" in markdown and markdown.count("| ppo/run/model_0 |") == 3
+    assert "A solver buffer overflowed" not in markdown
     assert (out / "eval.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -482,6 +486,27 @@ def test_sampled_actions_follow_the_policy_std_and_repeat_with_the_seed(tmp_path
     assert main(["eval", "--checkpoint", str(exported), "--sample-actions"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("error: --sample-actions needs rsl-rl checkpoints") and len(err.splitlines()) == 1
+
+
+def test_solver_overflows_reach_the_report_and_survive_its_json():
+    """A policy whose evaluation dropped contacts or rows is named in eval.md with its count; eval.json keeps the
+    count, and a row written before it was counted reads back as None and is not named."""
+    flags = {k: np.zeros(2, bool) for k in ("success", "climbed", "fell", "nonfinite")}
+    height = HeightResult.from_episodes(0.05, flags | {"time_to_climb": np.zeros(2)})
+    results = [
+        EvalResult("a", "ppo", "biped-stairs", (height,), solver_overflows=244),
+        EvalResult("b", "ppo", "biped-stairs", (height,), solver_overflows=0),
+        EvalResult("c", "ppo", "biped-stairs", (height,)),
+    ]
+    markdown = format_markdown(results)
+    assert markdown.rstrip().endswith(
+        "A solver buffer overflowed (contacts or constraint rows dropped) in these policies' world-substeps: a (244)."
+    )
+    rows = [EvalResult.from_json(json.loads(json.dumps(r.to_json()))) for r in results]
+    assert [r.solver_overflows for r in rows] == [244, 0, None]
+    old = results[0].to_json()
+    del old["solver_overflows"]
+    assert EvalResult.from_json(old).solver_overflows is None
 
 
 def test_gate_summary_counts():

@@ -11,6 +11,7 @@ from newton_stairs.kernels.metrics import (
     accumulate_joint_energy,
     compute_cost_of_transport,
     compute_fall,
+    count_solver_overflows,
     detect_nonfinite,
     reset_episode_metrics,
     update_stair_progress,
@@ -128,6 +129,48 @@ def test_detect_nonfinite(device, npref, world_count, world_mask):
     got = out.numpy()
     np.testing.assert_array_equal(got[mask_np != 0], want[mask_np != 0])
     np.testing.assert_array_equal(got[mask_np == 0], -7)
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_solver_overflows_accumulate_nonzero_bitmasks(device, world_count):
+    """The running total grows by the number of worlds with any overflow bit set (sign bit included), over
+    three launches (three substeps), on top of its starting value."""
+    rng = np.random.default_rng(30 + world_count)
+    total = i32([5], device)
+    want = 5
+    for _ in range(3):
+        bits = np.where(rng.random(world_count) < 0.3, rng.integers(1, 1 << 17, world_count), 0).astype(np.int32)
+        bits[rng.integers(world_count)] = np.int32(-(1 << 31))  # bit 31 alone: still an overflow
+        want += int((bits != 0).sum())
+        count_solver_overflows(i32(bits, device), total)
+    assert total.numpy()[0] == want
+
+
+def test_solver_overflows_count_only_the_given_bits(device):
+    """With ``bits`` a world counts only if its mask shares a bit with them: the scene's pattern, every bit but
+    the iteration limits (1 << 9, 1 << 10), skips a world that only hit those."""
+    capacity = ~((1 << 9) | (1 << 10))
+    masks = np.array([0, 1 << 9, 1 << 10, (1 << 9) | (1 << 10), 1, (1 << 10) | (1 << 3), 1 << 16, -(1 << 31)])
+    total = i32([0], device)
+    count_solver_overflows(i32(masks, device), total, bits=capacity)
+    assert total.numpy()[0] == 4  # NEFC; NARROWPHASE with LS; Newton's bit 16; bit 31
+    count_solver_overflows(i32(masks, device), total, bits=1 << 10)
+    assert total.numpy()[0] == 4 + 3
+
+
+def test_solver_overflows_edge_cases(device):
+    """No overflow leaves the total; no worlds launches nothing; wrong dtype, shape or bits name the argument."""
+    total = i32([2], device)
+    count_solver_overflows(i32(np.zeros(9), device), total)
+    count_solver_overflows(wp.zeros(0, dtype=wp.int32, device=device), total)
+    assert total.numpy()[0] == 2
+    for bits in (2**31, True, 1.0):
+        with pytest.raises(ValueError, match="^bits: must be an int32 bit pattern"):
+            count_solver_overflows(i32(np.zeros(3), device), total, bits=bits)
+    with pytest.raises(ValueError, match="^overflow: expected dtype int32, got float32"):
+        count_solver_overflows(wp.zeros(3, dtype=float, device=device), total)
+    with pytest.raises(ValueError, match=r"^overflow_count: expected shape \(1,\), got \(3,\)"):
+        count_solver_overflows(i32(np.zeros(3), device), i32(np.zeros(3), device))
 
 
 @pytest.mark.parametrize("world_count", WORLD_COUNTS)
