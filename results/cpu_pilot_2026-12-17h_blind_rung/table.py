@@ -41,44 +41,59 @@ def cell(h) -> str:
     return f"{100 * h['success_rate']:.1f} [{100 * lo:.1f}, {100 * hi:.1f}] ({h['climbed']} / {h['falls']})"
 
 
-for part, title in (("single", "Single step"), ("five", "Five-riser staircase")):
-    print(f"\n{title}: success % [Wilson 95 %] (climbed / falls), 100 episodes per height, mean action\n")
-    header = False
-    for label, name in RUNS.items():
-        path = HERE / "evals" / f"{label}_{part}" / "eval.json"
+def eval_tables(evals: Path, runs: dict) -> None:
+    """The single-step and five-riser tables of ``evals/<label>_<part>/eval.json`` (12-17i: a header again where
+    the heights change)."""
+    for part, title in (("single", "Single step"), ("five", "Five-riser staircase")):
+        print(f"\n{title}: success % [Wilson 95 %] (climbed / falls), 100 episodes per height, mean action\n")
+        header = None
+        for label, name in runs.items():
+            path = evals / f"{label}_{part}" / "eval.json"
+            if not path.is_file():
+                continue
+            for r in json.loads(path.read_text())["results"]:
+                heights = [h["riser_height"] for h in r["heights"]]
+                if heights != header:
+                    print("" if header is None else "\n", end="")
+                    print("| run | checkpoint | " + " | ".join(f"{100 * h:.0f} cm" for h in heights) + " |")
+                    print("|---|---|" + "---|" * len(heights))
+                    header = heights
+                it = r["name"].rsplit("model_", 1)[-1]
+                print(f"| {name} | {it} | " + " | ".join(cell(h) for h in r["heights"]) + " |")
+
+
+def training_table(logs_dir: Path, logs: dict, windows, keys) -> None:
+    print("\nTraining (logged means over the iterations of each window)\n")
+    print("| run | iterations | " + " | ".join(keys) + " |\n|---|---|" + "---|" * len(keys))
+    for name, names in logs.items():
+        for log in names:
+            path = logs_dir / f"{log}.log.gz"
+            if path.is_file():
+                for lo, hi, means in window_means(path, windows, keys):
+                    print(f"| {name} | {lo}-{hi} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
+
+
+def level_table(levels: dict) -> None:
+    print("\nCurriculum levels per riser count (world index mod 3 -> 1, 2, 5 risers)\n")
+    print("| checkpoint | risers | mean level | worlds at level 0, 1, ..., 9 | level risers [m] |")
+    print("|---|---|---|---|---|")
+    for label, path in levels.items():
         if not path.is_file():
             continue
-        for r in json.loads(path.read_text())["results"]:
-            heights = [h["riser_height"] for h in r["heights"]]
-            if not header:
-                print("| run | checkpoint | " + " | ".join(f"{100 * h:.0f} cm" for h in heights) + " |")
-                print("|---|---|" + "---|" * len(heights))
-                header = True
-            it = r["name"].rsplit("model_", 1)[-1]
-            print(f"| {name} | {it} | " + " | ".join(cell(h) for h in r["heights"]) + " |")
+        terrain = json.loads((path.parent / "config.json").read_text())["env"]["terrain"]
+        heights = np.linspace(*terrain["riser_range"], terrain["num_levels"])
+        levels_now = np.asarray(
+            torch.load(path, map_location="cpu", weights_only=False)["infos"]["curricula"]["terrain_levels"]
+        )
+        counts = terrain["num_steps_choices"]
+        for k, count in enumerate(counts):
+            group = levels_now[k :: len(counts)]
+            spread = ", ".join(str(n) for n in np.bincount(group, minlength=len(heights)))
+            span = f"{heights[0]:.3f}, {heights[1]:.3f}, ..., {heights[-1]:.3f}"
+            print(f"| {label} | {count} | {group.mean():.2f} | {spread} | {span} |")
 
-print("\nTraining (logged means over the iterations of each window)\n")
-print("| run | iterations | " + " | ".join(KEYS) + " |\n|---|---|" + "---|" * len(KEYS))
-for name, logs in LOGS.items():
-    for log in logs:
-        path = HERE / "logs" / f"{log}.log.gz"
-        if path.is_file():
-            for lo, hi, means in window_means(path, WINDOWS, KEYS):
-                print(f"| {name} | {lo}-{hi} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
 
-print("\nCurriculum levels per riser count (world index mod 3 -> 1, 2, 5 risers)\n")
-print("| checkpoint | risers | mean level | worlds at level 0, 1, ..., 9 | level risers [m] |\n|---|---|---|---|---|")
-for label, path in LEVELS.items():
-    if not path.is_file():
-        continue
-    terrain = json.loads((path.parent / "config.json").read_text())["env"]["terrain"]
-    heights = np.linspace(*terrain["riser_range"], terrain["num_levels"])
-    levels = np.asarray(
-        torch.load(path, map_location="cpu", weights_only=False)["infos"]["curricula"]["terrain_levels"]
-    )
-    counts = terrain["num_steps_choices"]
-    for k, count in enumerate(counts):
-        group = levels[k :: len(counts)]
-        spread = ", ".join(str(n) for n in np.bincount(group, minlength=len(heights)))
-        span = f"{heights[0]:.3f}, {heights[1]:.3f}, ..., {heights[-1]:.3f}"
-        print(f"| {label} | {count} | {group.mean():.2f} | {spread} | {span} |")
+if __name__ == "__main__":
+    eval_tables(HERE / "evals", RUNS)
+    training_table(HERE / "logs", LOGS, WINDOWS, KEYS)
+    level_table(LEVELS)
