@@ -7,8 +7,8 @@ Runs a checkpoint on its run's training env (curriculum terrain, levels drawn up
 sampled from the policy's Gaussian, as in training) with MuJoCo Warp's constraint-row capacity set to ``--njmax``
 (above any use, so nothing is dropped) and reads each world's constraint rows (``nefc``) after every
 control step (its last substep). Prints the peak per world (max, 99th percentile, median), the control steps whose
-busiest world needs more than 64, 96 or 128 rows (Newton sizes the biped's rows at 64), and the world-substeps
-that overflowed ``--njmax`` all the same (``scene.solver_overflows``, every substep). ``--json`` writes them.
+busiest world needs more than 64, 96 or 128 rows (Newton sizes the biped's rows at 64), and the world-substeps in
+which a solver buffer overflowed all the same (``scene.solver_overflows``, every substep). ``--json`` writes them.
 Exit 2 on bad input.
 """
 
