@@ -715,8 +715,11 @@ class EvalResult:
     rows dropped, ``scene.solver_overflows``); 0 in a sound evaluation; None in a report written before it was
     counted."""
 
+    JSON_KEYS = ("name", "method", "task", "checkpoint", "settings", "solver_overflows")
+    """The fields eval.json keeps as they are (``heights`` besides; ``episodes`` not)."""
+
     def to_json(self) -> dict:
-        out = {k: getattr(self, k) for k in ("name", "method", "task", "checkpoint", "settings", "solver_overflows")}
+        out = {k: getattr(self, k) for k in self.JSON_KEYS}
         out["heights"] = [dataclasses.asdict(h) | {"interval": list(h.interval)} for h in self.heights]
         return out
 
@@ -728,8 +731,7 @@ class EvalResult:
             HeightResult(**({k: v for k, v in h.items() if k in fields} | {"interval": tuple(h["interval"])}))
             for h in row["heights"]
         )
-        keys = ("name", "method", "task", "checkpoint", "settings", "solver_overflows")
-        return cls(heights=heights, **{k: row.get(k, {} if k == "settings" else None) for k in keys})
+        return cls(heights=heights, **{k: row.get(k, {} if k == "settings" else None) for k in cls.JSON_KEYS})
 
 
 def evaluate_policies(
