@@ -345,6 +345,81 @@ def slim_checkpoint(src: Path, dst: Path) -> tuple[int, int]:
     return before, dst.stat().st_size
 
 
+def rescan_checkpoint(src: Path, dst: Path, px: float) -> dict:
+    """Writes ``src``, a biped policy trained with a height scan of forward length P_x (its run folder's
+    config.json says which), as a checkpoint of the same policy for a scan of ``px`` [m] (the same P_y): a warm
+    start for a P_x the policy never saw, e.g. the perception sweep's other lengths from one trained policy.
+
+    The scan is the last term of the ``policy`` group (``env.stairs_env.policy_terms``) and the critic reads that
+    group first (``make_runner``'s obs_groups), so in both networks the rays are the policy group's last inputs,
+    x-major (``kernels.height_scan.make_scan_pattern``). The first layer's input columns and the observation
+    normaliser's mean / var / std of the rays at distances both scans have are copied; a ray only the new scan
+    has gets a zero weight column (the networks' outputs do not change, whatever it reads) and the normaliser
+    statistics of the farthest old ray at its lateral offset (mean 0, var and std 1 where the old scan had none);
+    a ray only the old scan had is dropped, as if it read its normaliser mean. The optimizer state is left out (its
+    moments have the old shapes): a resume restarts Adam. Returns the ray counts (kept, added, dropped) and the
+    actor's input width before and after."""
+    import torch
+
+    from newton_stairs.env.stairs_env import policy_terms
+    from newton_stairs.kernels.height_scan import make_scan_pattern
+
+    src, dst = Path(src), Path(dst)
+    check(src.is_file(), "checkpoint", f"{src} is not a file")
+    _, env_cfg = load_run_config(src.parent)
+    check(env_cfg.task == "biped-stairs", "checkpoint", f"{src} is a {env_cfg.task} run; only the biped's scan varies")
+    check(0 <= px <= 1.25, "px", f"must be in [0, 1.25] m, got {px}")
+    check(abs(round(px / 0.05) * 0.05 - px) < 1e-6, "px", f"must be a multiple of the scan's 0.05 m spacing, got {px}")
+    saved = torch.load(src, map_location="cpu", weights_only=False)
+    check(isinstance(saved, dict) and "actor_state_dict" in saved and "critic_state_dict" in saved, "checkpoint",
+          f"{src} is not an rsl-rl checkpoint (no actor_state_dict / critic_state_dict)")  # fmt: skip
+    o = env_cfg.obs
+    n_old = len(make_scan_pattern(o.height_scan_px, o.height_scan_py))
+    n_new = len(make_scan_pattern(px, o.height_scan_py))
+    columns = round(o.height_scan_py / 0.05) + 1  # rays per forward distance (make_scan_pattern's spacing)
+    actor = saved["actor_state_dict"]
+    std = actor.get("distribution.std_param", actor.get("distribution.log_std_param"))
+    check(std is not None, "checkpoint", f"{src}'s actor has no Gaussian std (not an rsl-rl MLP actor)")
+    actions = std.shape[0]  # the biped's joints are all legs: joint and action counts are equal
+    proprio = sum(t.size for t in policy_terms(env_cfg, actions, actions, actions, 0))
+    width = actor["mlp.0.weight"].shape[1]  # the policy group's width
+    check(
+        width == proprio + n_old,
+        "checkpoint",
+        f"{src}'s actor reads {width} inputs, not the {proprio} + {n_old} of its config's P_x {o.height_scan_px:g} m",
+    )
+    # each new ray's source column: for the weights the same ray or none (-1: a zero column), for the normaliser
+    # the same ray or the farthest old one of its lateral offset (-1: mean 0, var and std 1)
+    weight_of = [k if k < n_old else -1 for k in range(n_new)]
+    stats_of = [k if k < n_old else (n_old - columns + k % columns if n_old else -1) for k in range(n_new)]
+
+    def rebuilt(value, sources: list[int], fill: float):  # columns [0, proprio) + the new scan + the rest
+        scan = torch.full((*value.shape[:-1], n_new), fill, dtype=value.dtype)
+        for k, s in enumerate(sources):
+            if s >= 0:
+                scan[..., k] = value[..., proprio + s]
+        return torch.cat([value[..., :proprio], scan, value[..., width:]], dim=-1)
+
+    def remap(state: dict, net: str) -> dict:
+        inputs = state["mlp.0.weight"].shape[1]
+        check(inputs >= width, "checkpoint", f"{src}'s {net} reads {inputs} inputs, fewer than the actor's {width}")
+        out = dict(state, **{"mlp.0.weight": rebuilt(state["mlp.0.weight"], weight_of, 0.0)})
+        for key, fill in (("obs_normalizer._mean", 0.0), ("obs_normalizer._var", 1.0), ("obs_normalizer._std", 1.0)):
+            if key in state:
+                out[key] = rebuilt(state[key], stats_of, fill)
+        return out
+
+    result = {k: v for k, v in saved.items() if k != OPTIMIZER_KEY}
+    result["actor_state_dict"] = remap(saved["actor_state_dict"], "actor")
+    result["critic_state_dict"] = remap(saved["critic_state_dict"], "critic")
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    tmp = dst.with_name(dst.name + ".tmp")
+    torch.save(result, tmp)
+    os.replace(tmp, dst)
+    kept = min(n_old, n_new)
+    return {"kept": kept, "added": n_new - kept, "dropped": n_old - kept, "inputs": (width, proprio + n_new)}
+
+
 def _jsonable(value):
     if dataclasses.is_dataclass(value):
         return {f.name: _jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}

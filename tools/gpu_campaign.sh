@@ -13,7 +13,7 @@
 #   bash tools/gpu_campaign.sh multi-gpu [ITERS]          # 1/2/4/8-GPU runs + tools/scaling_report.py
 #
 # GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; SEED_TEACHER (contact-guided) continues a
-# committed teacher checkpoint; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and
+# committed teacher checkpoint, SEED_BIPEDS (prior-knowledge) committed biped checkpoints; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and
 # NUM_ENVS (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS / LEVERS and BENCH_EXTRA allow a CPU smoke run;
 # CAMPAIGN_EXTRA adds flags to the reproduce commands (e.g. "--algo-cfg.matmul-precision high"), CG_EXTRA and
 # PK_EXTRA to the contact-guided or the prior-knowledge one only (e.g. a biped entropy coefficient); SEEDS
@@ -80,6 +80,15 @@ contact_guided() {  # TEACHER_ITERS STUDENT_ITERS [EPISODES]
     ${CAMPAIGN_EXTRA:-} ${CG_EXTRA:-}
 }
 prior_knowledge() {  # ITERS [EPISODES]
+  # SEED_BIPEDS="px0=<checkpoint> px0.75=<checkpoint>" continues committed biped checkpoints: each P_x run folder
+  # of the pipeline without a checkpoint starts from a copy of its own (the run resumes from it up to ITERS)
+  local seed
+  for seed in ${SEED_BIPEDS:-}; do
+    if ! ls "$pk_root/${seed%%=*}"/model_*.pt > /dev/null 2>&1; then
+      mkdir -p "$pk_root/${seed%%=*}" && cp "${seed#*=}" "$pk_root/${seed%%=*}/" \
+        && echo "seeded $pk_root/${seed%%=*} with ${seed#*=}" >> "$log"
+    fi
+  done
   run python -m newton_stairs reproduce prior-knowledge --root "$pk_root" --num-envs "${NUM_ENVS:-4096}" \
     --iterations "$1" --episodes "${2:-200}" --device "${DEVICE:-cuda:0}" --save-interval "${SAVE_INTERVAL:-100}" \
     --jobs "${PK_JOBS:-${JOBS:-1}}" ${CAMPAIGN_EXTRA:-} ${PK_EXTRA:-}

@@ -6,15 +6,8 @@
 # Slim the tree to results/campaign_2026-12-17e_h100/checkpoints:
 #   bash tools/gpu_slim_tree.sh out results/campaign_2026-12-17e_h100/checkpoints && bash tools/gpu_bundle_recut.sh
 C=results/campaign_2026-12-17e_h100/checkpoints
-P=runs/gpu/prior-knowledge
-if [ ! -d "$P/px0" ]; then
-  mkdir -p "$P/px0" "$P/px0.75"
-  cp "$C/px0/model_2525.pt" "$P/px0/"
-  cp "$C/px0.75/model_6525.pt" "$P/px0.75/"
-  echo "laid out: $(find $P -name 'model_*.pt' | sort | tr '\n' ' ')"
-fi
 NEWTON_STAIRS_COMMIT=${NEWTON_STAIRS_COMMIT:?} GPU_CAMPAIGN_SECONDS=${GPU_CAMPAIGN_SECONDS:-540} SAVE_INTERVAL=25 \
-  PK_JOBS=2 \
+  SEED_BIPEDS="px0=$C/px0/model_2525.pt px0.75=$C/px0.75/model_6525.pt" PK_JOBS=2 \
   PK_EXTRA="--algo-cfg.entropy-coef 0.01 --algo-cfg.no-symmetry --command-frame base --heading-stiffness 0.5 --train-num-steps 1 2 5 --train-num-steps-per-world --train-riser-range 0.02 0.30" \
   bash tools/gpu_campaign.sh prior-knowledge ${PK_ITERS:-7000}
 tail -40 "$OUT/prior-knowledge.log"

@@ -258,11 +258,100 @@ def test_a_student_feeds_its_teacher_the_command_frame_it_trained_with(teacher_r
     assert _with_teacher_command_frame(TrainCfg(algo="ppo"), env_cfg) == env_cfg
 
 
-def test_biped_ppo_with_symmetry_trains(tmp_path):
-    run = tmp_path / "biped"
+@pytest.fixture(scope="module")
+def biped_run(tmp_path_factory):
+    """The biped (height scan P_x 0.75 m) with the symmetry loss, two iterations."""
+    run = tmp_path_factory.mktemp("runs") / "biped"
     argv = ["train", "--task", "biped-stairs", "--algo", "ppo", "--run-dir", str(run), *SMALL]
     assert main([*argv, "--algo-cfg.symmetry"]) == 0
-    assert (run / "model_1.pt").is_file()
+    return run
+
+
+def test_biped_ppo_with_symmetry_trains(biped_run):
+    assert (biped_run / "model_1.pt").is_file()
+    assert json.loads((biped_run / "config.json").read_text())["env"]["obs"]["height_scan_px"] == 0.75
+
+
+def _first_layer(state: dict, x: torch.Tensor) -> torch.Tensor:
+    """The first layer's pre-activation of the normalised observation, float64 (any eps: both sides use it)."""
+    mean, std = (state[f"obs_normalizer._{k}"].double() for k in ("mean", "std"))
+    return ((x - mean) / (std + 1e-2)) @ state["mlp.0.weight"].double().T + state["mlp.0.bias"].double()
+
+
+def test_rescanned_checkpoint_keeps_the_policy_and_resumes_with_its_scan(biped_run, tmp_path, capsys, run_tool):
+    """P_x 0.75 m (16 x 11 rays after 42 proprioceptive inputs) -> 1.0 m adds 5 x 11 rays, -> 0.25 m drops 10 x 11,
+    -> 0 drops all 176. The first layer's pre-activation is unchanged: whatever the added rays read, and where the
+    dropped ones read their normaliser mean; the critic's inputs after the policy group are untouched; an added
+    ray takes the normaliser statistics of the farthest old ray at its lateral offset. Training resumes from the
+    rescanned checkpoint with the new P_x (the symmetry loss's mirror included)."""
+    import dataclasses
+
+    from newton_stairs.runner import load_run_config, rescan_checkpoint, train
+
+    src = biped_run / "model_1.pt"
+    old = torch.load(src, weights_only=False)
+    proprio, rays, width = 42, 176, 218
+    assert old["actor_state_dict"]["mlp.0.weight"].shape[1] == width
+    gen = torch.Generator().manual_seed(0)
+    x = torch.randn(6, width, generator=gen, dtype=torch.float64) * 3
+    for px, kept, added in ((1.0, 176, 55), (0.25, 66, 0), (0.0, 0, 0)):
+        dst = tmp_path / f"px{px:g}" / "model_1.pt"
+        counts = rescan_checkpoint(src, dst, px)
+        assert counts == {
+            "kept": kept,
+            "added": added,
+            "dropped": rays - kept,
+            "inputs": (width, proprio + kept + added),
+        }
+        new = torch.load(dst, weights_only=False)
+        assert "optimizer_state_dict" not in new and new["iter"] == old["iter"] and new["infos"] == old["infos"]
+        actor, critic = new["actor_state_dict"], new["critic_state_dict"]
+        assert actor["mlp.0.weight"].shape[1] == proprio + kept + added
+        # the old actor on the observation whose dropped rays read their mean; the new one on its own
+        seen = x.clone()
+        seen[:, proprio + kept :] = old["actor_state_dict"]["obs_normalizer._mean"][:, proprio + kept :].double()
+        extra = torch.randn(6, added, generator=gen, dtype=torch.float64) * 3
+        new_x = torch.cat([x[:, : proprio + kept], extra], dim=1)
+        assert torch.allclose(_first_layer(old["actor_state_dict"], seen), _first_layer(actor, new_x), atol=1e-9)
+        for k in range(added):  # ray 176 + k at lateral offset k % 11: stats of old ray 165 + k % 11
+            for stat in ("mean", "var", "std"):
+                key = f"obs_normalizer._{stat}"
+                assert actor[key][0, width + k] == old["actor_state_dict"][key][0, proprio + 165 + k % 11]
+        for key in ("mlp.0.weight", "obs_normalizer._mean"):  # the critic's own inputs after the policy group
+            assert torch.equal(critic[key][..., proprio + kept + added :], old["critic_state_dict"][key][..., width:])
+        assert all(
+            torch.equal(actor[k], old["actor_state_dict"][k]) for k in actor if not k.startswith(("mlp.0.w", "obs"))
+        )
+    cfg, env_cfg = load_run_config(biped_run)
+    for px in (1.0, 0.0):
+        run = tmp_path / f"px{px:g}"
+        env = dataclasses.replace(env_cfg, obs=dataclasses.replace(env_cfg.obs, height_scan_px=px))
+        capsys.readouterr()
+        train(dataclasses.replace(cfg, run_dir=run, max_iterations=3), env_cfg=env)
+        assert "continuing at iteration 2" in capsys.readouterr().out
+        assert torch.load(run / "model_2.pt", weights_only=False)["actor_state_dict"]["mlp.0.weight"].shape[1] == (
+            proprio + (231 if px else 0)
+        )
+    # the tool, and bad input: one line naming the flag, exit 2
+    done = run_tool(
+        "rescan_checkpoint", [str(src), "--px", "0.5", "--out", str(tmp_path / "t" / "model_1.pt")], tmp_path
+    )
+    assert done.returncode == 0 and "actor inputs 218 -> 163 (rays kept 121, added 0, dropped 55)" in done.stdout
+    for flags, field in (
+        ([str(src), "--px", "0.33", "--out", str(tmp_path / "a.pt")], "--px"),
+        ([str(src), "--px", "1.5", "--out", str(tmp_path / "a.pt")], "--px"),
+        ([str(src), "--px", "0.5", "--out", str(src)], "--out"),
+        ([str(tmp_path / "nope.pt"), "--px", "0.5", "--out", str(tmp_path / "a.pt")], "--checkpoint"),
+    ):
+        bad = run_tool("rescan_checkpoint", flags, tmp_path)
+        assert bad.returncode == 2 and bad.stderr.strip().startswith(f"error: {field}:"), bad.stderr
+
+
+def test_rescan_refuses_a_wheeled_run(teacher_run, tmp_path, run_tool):
+    bad = run_tool(
+        "rescan_checkpoint", [str(teacher_run / "model_1.pt"), "--px", "0.5", "--out", str(tmp_path / "a.pt")], tmp_path
+    )
+    assert bad.returncode == 2 and "wheeled-stairs-teacher run; only the biped's scan varies" in bad.stderr
 
 
 def test_mismatched_teacher_checkpoint_is_a_one_line_error_before_training(tmp_path, capsys):

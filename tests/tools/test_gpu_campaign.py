@@ -6,15 +6,19 @@ import subprocess
 from newton_stairs.config import REPO_ROOT
 
 
-def test_both_passes_each_pipeline_its_own_extra_flags(tmp_path):
-    bin_dir, out, calls = tmp_path / "bin", tmp_path / "out", tmp_path / "calls.txt"
+def _stand_in(tmp_path):
+    """A python that records its arguments in calls.txt; the env of a campaign call with it on PATH."""
+    bin_dir, calls = tmp_path / "bin", tmp_path / "calls.txt"
     bin_dir.mkdir()
     (bin_dir / "python").write_text(f'#!/bin/sh\necho "$@" >> {shlex.quote(str(calls))}\n')
     (bin_dir / "python").chmod(0o755)
-    env = {
-        "PATH": f"{bin_dir}:/usr/bin:/bin",
-        "OUT": str(out),
-        "NEWTON_STAIRS_COMMIT": "abc1234",
+    return calls, {"PATH": f"{bin_dir}:/usr/bin:/bin", "OUT": str(tmp_path / "out"), "NEWTON_STAIRS_COMMIT": "abc1234"}
+
+
+def test_both_passes_each_pipeline_its_own_extra_flags(tmp_path):
+    calls, env = _stand_in(tmp_path)
+    out = tmp_path / "out"
+    env |= {
         "CAMPAIGN_EXTRA": "--algo-cfg.matmul-precision high",
         "CG_EXTRA": "--algo-cfg.learning-rate 0.0005",
         "PK_EXTRA": "--algo-cfg.entropy-coef 0.01",
@@ -39,3 +43,30 @@ def test_both_passes_each_pipeline_its_own_extra_flags(tmp_path):
     assert pk[0].endswith("--algo-cfg.matmul-precision high --algo-cfg.entropy-coef 0.01")
     assert (out / "gpu.txt").read_text().strip().endswith("abc1234")
     assert (out / "both.log").is_file() and (out / "both.tgz").is_file()
+
+
+def test_seed_bipeds_lays_out_each_run_folder_once(tmp_path):
+    """SEED_BIPEDS="px0=A px0.75=B": each P_x folder of the prior-knowledge pipeline without a checkpoint gets a
+    copy of its own; a folder that already holds one (a later call resuming the campaign) keeps it."""
+    calls, env = _stand_in(tmp_path)
+    seeds = tmp_path / "committed"
+    seeds.mkdir()
+    (seeds / "model_2525.pt").write_text("blind")
+    (seeds / "model_6525.pt").write_text("scan")
+    env["SEED_BIPEDS"] = f"px0={seeds / 'model_2525.pt'} px0.75={seeds / 'model_6525.pt'}"
+    runs = tmp_path / "runs" / "gpu" / "prior-knowledge"
+    (runs / "px0.75").mkdir(parents=True)
+    (runs / "px0.75" / "model_7000.pt").write_text("trained further")
+
+    def call():
+        script = str(REPO_ROOT / "tools" / "gpu_campaign.sh")
+        return subprocess.run(["bash", script, "prior-knowledge", "7000"], cwd=tmp_path, env=env, check=False)
+
+    assert call().returncode == 0
+    assert (runs / "px0" / "model_2525.pt").read_text() == "blind"
+    assert sorted(p.name for p in (runs / "px0.75").iterdir()) == ["model_7000.pt"]
+    (runs / "px0" / "model_2525.pt").write_text("resumed")
+    assert call().returncode == 0
+    assert (runs / "px0" / "model_2525.pt").read_text() == "resumed"  # not copied over again
+    assert len([line for line in calls.read_text().splitlines() if "reproduce prior-knowledge" in line]) == 2
+    assert "seeded runs/gpu/prior-knowledge/px0 with" in (tmp_path / "out" / "prior-knowledge.log").read_text()
