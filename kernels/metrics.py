@@ -1,8 +1,11 @@
 """Episode metrics and safety checks: non-finite state, falls, stair success, cost of transport (eq. 10).
 
-- ``detect_nonfinite``: per world, 1 if any of base pose, base velocity, joint_q, joint_qd is NaN/inf. The
-  env resets those worlds and counts them; this is the check that makes the other kernels' NaN policies
-  safe.
+- ``detect_nonfinite``: per world, 1 if any of base pose, base velocity, joint_q, joint_qd is NaN/inf, 2 if all
+  are finite but the world diverged: a joint speed above ``max_joint_speed`` or a base speed above
+  ``max_base_speed`` (a solver blow-up whose state stays finite, e.g. joints at 10^4 rad/s, which feeds the
+  learner rewards of -10^6 and value losses of 10^13 where a NaN would have been caught), else 0. The env
+  resets both kinds of world, counts them apart and zeroes their reward of that step; this is the check that
+  makes the other kernels' NaN policies safe.
 - ``count_solver_overflows``: ``overflow_count[0] +=`` the number of worlds whose solver overflow bitmask
   (SolverMuJoCo's ``OVERFLOW`` observable) has any of ``bits`` set (the scene's: the capacity bits, contacts or
   constraint rows past a buffer and dropped, not the iteration limits); called after every substep it counts
@@ -49,15 +52,18 @@ def detect_nonfinite_kernel(
     base_vel: wp.array[wp.spatial_vector],
     joint_q: wp.array2d[float],
     joint_qd: wp.array2d[float],
+    max_joint_speed: float,
+    max_base_speed: float,
     mask: wp.array[wp.int32],
     # outputs
     nonfinite: wp.array[wp.int32],
 ):
-    """1 where any state value of the world is NaN or inf, else 0.
+    """1 where any state value of the world is NaN or inf; else 2 where a joint speed |qd_j| > max_joint_speed or
+    the base's linear speed > max_base_speed (diverged); else 0.
 
     Launch with dim=(world_count,).
     base_pose, base_vel: (world_count,). joint_q: (world_count, coord_count).
-    joint_qd: (world_count, dof_count).
+    joint_qd: [rad/s or m/s] (world_count, dof_count). max_joint_speed: [rad/s]. max_base_speed: [m/s].
     nonfinite: (world_count,) int32.
     """
     world = wp.tid()
@@ -72,10 +78,13 @@ def detect_nonfinite_kernel(
     for j in range(joint_q.shape[1]):
         if not wp.isfinite(joint_q[world, j]):
             bad = True
+    diverged = wp.length(wp.spatial_top(base_vel[world])) > max_base_speed
     for j in range(joint_qd.shape[1]):
         if not wp.isfinite(joint_qd[world, j]):
             bad = True
-    nonfinite[world] = wp.where(bad, 1, 0)
+        elif wp.abs(joint_qd[world, j]) > max_joint_speed:
+            diverged = True
+    nonfinite[world] = wp.where(bad, 1, wp.where(diverged, 2, 0))
 
 
 @wp.kernel(enable_backward=False)
@@ -305,14 +314,21 @@ def detect_nonfinite(
     joint_qd: wp.array2d,
     nonfinite: wp.array,
     *,
+    max_joint_speed: float = math.inf,
+    max_base_speed: float = math.inf,
     mask: wp.array | None = None,
 ) -> None:
-    """``nonfinite[w] = 1`` if world w's base pose/velocity, joint_q or joint_qd has a NaN/inf, else 0.
+    """``nonfinite[w] = 1`` if world w's base pose/velocity, joint_q or joint_qd has a NaN/inf, else 2 if a
+    joint speed exceeds ``max_joint_speed`` [rad/s] or the base's linear speed ``max_base_speed`` [m/s] (a
+    diverged world; inf: no bound), else 0.
 
     base_pose ``wp.array[wp.transform]``, base_vel ``wp.array[wp.spatial_vector]`` (world_count,);
     joint_q (world_count, coord_count) and joint_qd (world_count, dof_count) ``wp.array2d[float]``, views
     allowed. nonfinite: ``wp.array[wp.int32]`` (world_count,). mask: optional; 0 = not written.
     """
+    for name, bound in (("max_joint_speed", max_joint_speed), ("max_base_speed", max_base_speed)):
+        if not float(bound) > 0.0:
+            raise ValueError(f"{name}: must be > 0 (inf: no bound), got {bound}")
     world_count, device = _world_count(base_pose)
     check_array("base_vel", base_vel, wp.spatial_vector, (world_count,), device)
     check_array("joint_q", joint_q, wp.float32, (world_count, None), device)
@@ -324,7 +340,7 @@ def detect_nonfinite(
     wp.launch(
         detect_nonfinite_kernel,
         dim=world_count,
-        inputs=[base_pose, base_vel, joint_q, joint_qd, mask],
+        inputs=[base_pose, base_vel, joint_q, joint_qd, float(max_joint_speed), float(max_base_speed), mask],
         outputs=[nonfinite],
         device=device,
     )

@@ -10,7 +10,8 @@
 - ``compute_dones``: once per control step, ``episode_length += 1``; ``terminated = fallen or nonfinite``;
   ``time_out = episode_length >= max_episode_length and not terminated`` (a world that terminates on its
   last step is a termination, which must not be bootstrapped); ``reset_mask = terminated or time_out``;
-  ``nan_resets[0] += number of nonfinite worlds`` (a running count the env logs).
+  ``nan_resets[0] +=`` the number of worlds flagged non-finite (1), ``diverged_resets[0] +=`` those flagged
+  diverged (2) (running counts the env logs).
   Output dtypes: ``time_outs`` and ``terminated`` are float32 0/1, what the learner consumes (rsl-rl
   multiplies ``extras["time_outs"]`` into the bootstrap term; torch views need no cast). ``reset_mask``
   is int32 0/1 because it is the ``mask`` every other launcher takes (and rsl-rl's ``dones``, which it
@@ -117,13 +118,16 @@ def compute_dones_kernel(
     terminated: wp.array[float],
     reset_mask: wp.array[wp.int32],
     nan_resets: wp.array[wp.int32],
+    diverged_resets: wp.array[wp.int32],
 ):
     """Advance the episode clock and write time-out, termination and reset flags of one world.
 
     Launch with dim=(world_count,).
-    fallen, nonfinite: (world_count,) int32 flags (``metrics``). max_episode_length: [control steps].
+    fallen, nonfinite: (world_count,) int32 flags (``metrics``; nonfinite 1 non-finite, 2 diverged).
+    max_episode_length: [control steps].
     episode_length: [steps] (world_count,). time_outs, terminated: (world_count,) float32 0/1.
-    reset_mask: (world_count,) int32 0/1. nan_resets: (1,) running count of nonfinite worlds.
+    reset_mask: (world_count,) int32 0/1. nan_resets, diverged_resets: (1,) running counts of the worlds
+    flagged 1 and 2.
     """
     world = wp.tid()
     length = episode_length[world] + 1
@@ -134,8 +138,10 @@ def compute_dones_kernel(
     time_outs[world] = wp.where(is_time_out, 1.0, 0.0)
     terminated[world] = wp.where(is_terminal, 1.0, 0.0)
     reset_mask[world] = wp.where(is_terminal or is_time_out, 1, 0)
-    if is_nonfinite:
+    if nonfinite[world] == 1:
         wp.atomic_add(nan_resets, 0, 1)
+    elif is_nonfinite:
+        wp.atomic_add(diverged_resets, 0, 1)
 
 
 @wp.kernel(enable_backward=False)
@@ -277,6 +283,7 @@ def compute_dones(
     terminated: wp.array,
     reset_mask: wp.array,
     nan_resets: wp.array,
+    diverged_resets: wp.array,
     *,
     max_episode_length: int,
 ) -> None:
@@ -285,7 +292,8 @@ def compute_dones(
     episode_length: ``wp.array[wp.int32]`` (world_count,), incremented in place. fallen, nonfinite:
     ``wp.array[wp.int32]`` (world_count,) (``metrics.compute_fall``, ``metrics.detect_nonfinite``).
     time_outs, terminated: ``wp.array[float]`` (world_count,), 0/1. reset_mask: ``wp.array[wp.int32]``
-    (world_count,), 0/1. nan_resets: ``wp.array[wp.int32]`` (1,), += number of nonfinite worlds.
+    (world_count,), 0/1. nan_resets, diverged_resets: ``wp.array[wp.int32]`` (1,), += the number of worlds
+    whose nonfinite flag is 1 (NaN/inf) and 2 (diverged); either flag terminates the world.
     max_episode_length: [control steps], >= 1.
     """
     (world_count,) = check_array("episode_length", episode_length, wp.int32, (None,))
@@ -296,6 +304,7 @@ def compute_dones(
     check_array("terminated", terminated, wp.float32, (world_count,), device)
     check_array("reset_mask", reset_mask, wp.int32, (world_count,), device)
     check_array("nan_resets", nan_resets, wp.int32, (1,), device)
+    check_array("diverged_resets", diverged_resets, wp.int32, (1,), device)
     if isinstance(max_episode_length, bool) or not isinstance(max_episode_length, int) or max_episode_length < 1:
         raise ValueError(f"max_episode_length: must be an int >= 1, got {max_episode_length!r}")
     if world_count == 0:
@@ -304,7 +313,7 @@ def compute_dones(
         compute_dones_kernel,
         dim=world_count,
         inputs=[fallen, nonfinite, max_episode_length],
-        outputs=[episode_length, time_outs, terminated, reset_mask, nan_resets],
+        outputs=[episode_length, time_outs, terminated, reset_mask, nan_resets, diverged_resets],
         device=device,
     )
 

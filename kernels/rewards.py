@@ -56,7 +56,8 @@ time-out), as legged_gym and IsaacLab's ``is_terminated`` term do.
 
 NaN policy: a non-finite term value is written as 0 (and so contributes 0 to ``total``; a non-finite
 weighted total is written as 0 too), so the learner never receives NaN; the env's ``detect_nonfinite``
-(metrics) resets the world and counts it.
+(metrics) resets the world and counts it. A diverged world's terms are finite and huge: ``finish_rewards``
+zeroes its total with the same flags.
 """
 
 from __future__ import annotations
@@ -331,18 +332,24 @@ def update_reward_state_kernel(
 @wp.kernel(enable_backward=False)
 def finish_rewards_kernel(
     terminated: wp.array[float],
+    unsound: wp.array[wp.int32],
     termination_penalty: float,
     only_positive: int,
     # outputs (updated in place)
     total: wp.array[float],
 ):
-    """Clip the total at 0 when ``only_positive`` and add ``termination_penalty`` where a world terminated.
+    """Zero the total where ``unsound``, clip it at 0 when ``only_positive`` and add ``termination_penalty``
+    where a world terminated.
 
     Launch with dim=(world_count,). terminated: (world_count,) 0/1 (``resets.compute_dones``).
-    total: (world_count,) reward of this step.
+    unsound: (world_count,) int32, nonzero = the state was non-finite or diverged (``metrics.detect_nonfinite``),
+    or empty. total: (world_count,) reward of this step.
     """
     world = wp.tid()
     value = total[world]
+    if unsound.shape[0] != 0:
+        if unsound[world] != 0:
+            value = 0.0
     if only_positive != 0:
         value = wp.max(value, 0.0)
     if terminated[world] != 0.0:
@@ -599,9 +606,12 @@ def finish_rewards(
     *,
     termination_penalty: float,
     only_positive: bool = False,
+    unsound: wp.array | None = None,
 ) -> None:
-    """Once per control step, after ``resets.compute_dones``: ``total = max(total, 0)`` if ``only_positive``,
-    then ``total += termination_penalty`` where ``terminated`` (world_count,) float 0/1 is set.
+    """Once per control step, after ``resets.compute_dones``: ``total = 0`` where ``unsound`` (optional,
+    (world_count,) int32, ``metrics.detect_nonfinite``'s flags: a diverged world's finite terms are garbage,
+    e.g. a joint acceleration of 10^6 rad/s^2), ``total = max(total, 0)`` if ``only_positive``, then
+    ``total += termination_penalty`` where ``terminated`` (world_count,) float 0/1 is set.
 
     total: ``wp.array[float]`` (world_count,), updated in place. termination_penalty: reward units
     (one-shot; <= 0 to be a penalty, any finite value accepted).
@@ -609,13 +619,14 @@ def finish_rewards(
     (world_count,) = check_array("total", total, wp.float32, (None,))
     device = total.device
     check_array("terminated", terminated, wp.float32, (world_count,), device)
+    check_optional_array("unsound", unsound, wp.int32, (world_count,), device)
     check_finite("termination_penalty", termination_penalty)
     if world_count == 0:
         return
     wp.launch(
         finish_rewards_kernel,
         dim=world_count,
-        inputs=[terminated, float(termination_penalty), int(bool(only_positive))],
+        inputs=[terminated, unsound, float(termination_penalty), int(bool(only_positive))],
         outputs=[total],
         device=device,
     )

@@ -413,9 +413,18 @@ class TerminationCfg:
     """Fallen when the base is lower than this fraction of its standing height above the terrain."""
     forbidden_contacts: bool = True
     """Fallen when the base or a thigh touches anything (> 1 N)."""
+    max_joint_speed: float = 500.0
+    """[rad/s] A world with a joint faster than this has diverged (a solver blow-up whose state stays finite):
+    it is reset, counted (``/health/diverged_resets``) and its reward of that step is 0, as for a NaN. Far above
+    any joint's real speed (the wheels' velocity targets reach action_clip x wheel_action_scale = 100 rad/s)."""
+    max_base_speed: float = 50.0
+    """[m/s] The same for the base's linear speed."""
 
     def __post_init__(self):
         check(0 < self.max_tilt <= math.pi, "terminations.max_tilt", f"must be in (0, pi], got {self.max_tilt}")
+        for name in ("max_joint_speed", "max_base_speed"):
+            value = getattr(self, name)
+            check(value > 0, f"terminations.{name}", f"must be > 0 (inf: no bound), got {value}")
         check(
             0 <= self.min_height_fraction < 1,
             "terminations.min_height_fraction",

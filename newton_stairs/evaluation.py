@@ -10,7 +10,8 @@ which runs until its time-out or its termination:
 - success: climbed, and the episode ended by its time-out. A fall terminates the episode, so a fall before
   or after climbing is a failure, and so is an episode that never reaches the top of the stairs;
 - fell: terminated before the time-out (tilt, base height, base or thigh contact); a world whose state
-  turned NaN/inf is terminated too, counted apart as ``nonfinite`` and, as any termination, a failure;
+  turned NaN/inf, or diverged (``TerminationCfg.max_joint_speed`` / ``max_base_speed``), is terminated too,
+  counted apart as ``nonfinite`` and, as any termination, a failure;
 - time to climb: control steps from the episode's start to the step ``climbed`` latched, times the dt.
 
 :func:`classify_episode` is the same rule in plain NumPy on a scripted trajectory (the reference the tests
@@ -662,7 +663,7 @@ class HeightResult:
     falls: int
     """Episodes terminated before their time-out (NaN resets excluded)."""
     nonfinite: int
-    """Episodes ended by a NaN/inf state (failures, counted apart)."""
+    """Episodes ended by a NaN/inf or diverged state (failures, counted apart)."""
     time_to_climb: float | None
     """Mean over the climbing episodes [s]; None when none climbed."""
     cost_of_transport: float | None = None

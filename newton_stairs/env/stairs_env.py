@@ -163,7 +163,7 @@ class StairsEnv(VecEnv):
         self.episode_length = zeros(n, wp.int32)
         self.time_outs, self.terminated = zeros(n), zeros(n)  # 0/1 float, as rsl-rl multiplies with them
         self.reset_mask = zeros(n, wp.int32)
-        self.nan_resets = zeros(1, wp.int32)
+        self.nan_resets, self.diverged_resets = zeros(1, wp.int32), zeros(1, wp.int32)
         self.fallen, self.nonfinite = zeros(n, wp.int32), zeros(n, wp.int32)
         self.climbed, self.fell_after_climb, self.success = (zeros(n, wp.int32) for _ in range(3))
         self.x_start, self.energy_signed, self.energy_positive = zeros(n), zeros(n), zeros(n)
@@ -274,7 +274,7 @@ class StairsEnv(VecEnv):
         self._episode_length_t = wp.to_torch(self.episode_length)
         views = (
             "completed", "last_sums", "last_success", "last_climbed", "level", "lane", "nan_resets",
-            "command_range", "terminated",
+            "diverged_resets", "command_range", "terminated",
         )  # fmt: skip
         self._log_views = {name: wp.to_torch(getattr(self, name)) for name in views}
         self._log_views["riser_heights"] = torch.as_tensor(self.terrain.riser_heights, device=self.device)
@@ -450,13 +450,16 @@ class StairsEnv(VecEnv):
             self.base_pose, self.terrain_z, self.fallen, max_tilt=t.max_tilt, min_base_height=min_height,
             forbidden_forces=self.scene.forbidden_forces,
         )  # fmt: skip
-        metrics.detect_nonfinite(self.base_pose, self.base_vel, self.q2d, self.qd2d, self.nonfinite)
+        metrics.detect_nonfinite(
+            self.base_pose, self.base_vel, self.q2d, self.qd2d, self.nonfinite,
+            max_joint_speed=t.max_joint_speed, max_base_speed=t.max_base_speed,
+        )  # fmt: skip
         resets.compute_dones(
             self.episode_length, self.fallen, self.nonfinite, self.time_outs, self.terminated, self.reset_mask,
-            self.nan_resets, max_episode_length=self.max_episode_length,
+            self.nan_resets, self.diverged_resets, max_episode_length=self.max_episode_length,
         )  # fmt: skip
         rewards.finish_rewards(
-            self.reward, self.terminated,
+            self.reward, self.terminated, unsound=self.nonfinite,
             termination_penalty=cfg.rewards.termination_penalty, only_positive=cfg.rewards.only_positive,
         )  # fmt: skip
         episode.snapshot_episodes(
@@ -673,6 +676,7 @@ class StairsEnv(VecEnv):
             gates = self._bc_views[self.parity].mean(0)
             log["/gates/w"], log["/gates/up"], log["/gates/down"] = gates[0], gates[1], gates[2]
         log["/health/nan_resets"] = t["nan_resets"].float().sum()
+        log["/health/diverged_resets"] = t["diverged_resets"].float().sum()
         log["/health/solver_overflows"] = t["solver_overflows"].float().sum()
         log["/episode/terminated_per_step"] = t["terminated"].mean()
         log["/commands/lin_vel_x_lo"], log["/commands/lin_vel_x_hi"] = t["command_range"][0], t["command_range"][1]

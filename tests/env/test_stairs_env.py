@@ -358,6 +358,22 @@ def test_nan_world_is_reset_and_counted(envs):
     assert torch.isfinite(world_view(env, env.scene.state_0.joint_qd)).all()
 
 
+def test_diverged_world_is_reset_counted_and_earns_nothing(envs):
+    """A finite blow-up: world 0's joint at 1e5 rad/s (past terminations.max_joint_speed, 500) is reset like a
+    NaN world, counted apart, and its step's reward is the termination penalty alone (its joint-acceleration
+    term alone would be ~ -1e5)."""
+    env = envs["wheeled-stairs"]
+    nan_before, before = int(env.nan_resets.numpy()[0]), int(env.diverged_resets.numpy()[0])
+    qd = world_view(env, env.scene.state_0.joint_qd)
+    qd[0, 2] = 1e5
+    obs, rewards, dones, extras = env.step(torch.zeros(env.num_envs, env.num_actions))
+    assert int(env.diverged_resets.numpy()[0]) == before + 1 and int(env.nan_resets.numpy()[0]) == nan_before
+    assert extras["log"]["/health/diverged_resets"] == before + 1
+    assert dones[0] == 1 and extras["time_outs"][0] == 0
+    assert rewards[0] == pytest.approx(env.cfg.rewards.termination_penalty)
+    assert world_view(env, env.scene.state_0.joint_qd)[0].abs().max() < 1.0  # reset: at rest again
+
+
 def test_riser_impact_raises_gate_up_and_bc_weight():
     env = make(num_envs=2, terrain=TerrainCfg(riser_heights=(0.15,)))
     wheel_radius = 0.09

@@ -132,6 +132,50 @@ def test_detect_nonfinite(device, npref, world_count, world_mask):
 
 
 @pytest.mark.parametrize("world_count", WORLD_COUNTS)
+def test_detect_nonfinite_flags_diverged_worlds(device, npref, world_count, world_mask):
+    """Finite states beyond the bounds are flagged 2 against a NumPy reference: a joint speed |qd| above
+    max_joint_speed (either sign), a base linear speed |v| above max_base_speed (the angular part of base_vel
+    is not bounded); a speed exactly at a bound is not; a NaN anywhere in the world wins (1)."""
+    rng = np.random.default_rng(world_count + 1)
+    pose = npref.random_poses(rng, world_count)
+    vel = rng.normal(size=(world_count, 6)).astype(np.float32)
+    q = rng.normal(size=(world_count, 15)).astype(np.float32)
+    qd = rng.normal(size=(world_count, 14)).astype(np.float32)
+    bound_qd, bound_v = 50.0, 20.0
+    for world in rng.choice(world_count, size=min(world_count, 12), replace=False):
+        case = rng.integers(6)
+        if case == 0:
+            qd[world, rng.integers(14)] = rng.choice([-1.0, 1.0]) * rng.uniform(50.5, 1e5)
+        elif case == 1:
+            qd[world, rng.integers(14)] = rng.choice([-1.0, 1.0]) * bound_qd  # at the bound: sound
+        elif case == 2:
+            vel[world, :3] = rng.normal(size=3) * 100.0 + 30.0
+        elif case == 3:
+            vel[world, 3:] = 1e4  # a spinning base is not bounded
+        elif case == 4:
+            qd[world, 0], q[world, 1] = 1e5, np.nan  # non-finite and diverged: non-finite
+        else:
+            vel[world, :3] = (bound_v, 0.0, 0.0)  # at the bound: sound
+    nonfinite = ~(np.isfinite(pose).all(1) & np.isfinite(vel).all(1) & np.isfinite(q).all(1) & np.isfinite(qd).all(1))
+    diverged = (np.abs(qd) > bound_qd).any(1) | (np.linalg.norm(vel[:, :3].astype(np.float64), axis=1) > bound_v)
+    want = np.where(nonfinite, 1, np.where(diverged, 2, 0))
+    mask_np, mask = world_mask(world_count, device)
+    out = i32(np.full(world_count, -7), device)
+    args = (poses_on(device, pose), wp.array(vel, dtype=wp.spatial_vector, device=device), f32(q, device))
+    detect_nonfinite(*args, f32(qd, device), out, max_joint_speed=bound_qd, max_base_speed=bound_v, mask=mask)
+    got = out.numpy()
+    np.testing.assert_array_equal(got[mask_np != 0], want[mask_np != 0])
+    np.testing.assert_array_equal(got[mask_np == 0], -7)
+    # the default bounds are inf: no finite state is flagged
+    detect_nonfinite(*args, f32(qd, device), out)
+    np.testing.assert_array_equal(out.numpy(), nonfinite.astype(np.int32))
+    for name in ("max_joint_speed", "max_base_speed"):
+        for bad in (0.0, -1.0, float("nan")):
+            with pytest.raises(ValueError, match=f"^{name}: must be > 0"):
+                detect_nonfinite(*args, f32(qd, device), out, **{name: bad})
+
+
+@pytest.mark.parametrize("world_count", WORLD_COUNTS)
 def test_solver_overflows_accumulate_nonzero_bitmasks(device, world_count):
     """The running total grows by the number of worlds with any overflow bit set (sign bit included), over
     three launches (three substeps), on top of its starting value."""

@@ -255,7 +255,7 @@ def test_reset_worlds_validation(device):
                 reset_worlds(**args, **NOISE, **{key: bad})
 
 
-def run_dones(length, fallen, nonfinite, device, max_episode_length=100, nan_count=0):
+def run_dones(length, fallen, nonfinite, device, max_episode_length=100, nan_count=0, diverged_count=0):
     n = length.shape[0]
     arrays = [wp.array(a.astype(np.int32), device=device) for a in (length, fallen, nonfinite)]
     outs = [
@@ -263,12 +263,13 @@ def run_dones(length, fallen, nonfinite, device, max_episode_length=100, nan_cou
         wp.full(n, FILL, dtype=float, device=device),
         wp.full(n, -7, dtype=wp.int32, device=device),
         wp.array([nan_count], dtype=wp.int32, device=device),
+        wp.array([diverged_count], dtype=wp.int32, device=device),
     ]
     compute_dones(*arrays, *outs, max_episode_length=max_episode_length)
     return [arrays[0].numpy()] + [o.numpy() for o in outs]
 
 
-def reference_dones(length, fallen, nonfinite, max_episode_length=100, nan_count=0):
+def reference_dones(length, fallen, nonfinite, max_episode_length=100, nan_count=0, diverged_count=0):
     length = length + 1
     terminated = (fallen != 0) | (nonfinite != 0)
     time_out = (length >= max_episode_length) & ~terminated
@@ -277,7 +278,8 @@ def reference_dones(length, fallen, nonfinite, max_episode_length=100, nan_count
         time_out.astype(np.float32),
         terminated.astype(np.float32),
         (terminated | time_out),
-        nan_count + (nonfinite != 0).sum(),
+        nan_count + (nonfinite == 1).sum(),
+        diverged_count + (nonfinite == 2).sum(),
     )
 
 
@@ -286,9 +288,9 @@ def test_compute_dones_matches_reference(device, world_count):
     rng = np.random.default_rng(world_count)
     length = rng.integers(90, 101, world_count)
     fallen = (rng.random(world_count) < 0.2).astype(np.int32)
-    nonfinite = (rng.random(world_count) < 0.05).astype(np.int32)
-    got = run_dones(length, fallen, nonfinite, device, nan_count=11)
-    want = reference_dones(length, fallen, nonfinite, nan_count=11)
+    nonfinite = rng.choice([0, 1, 2], world_count, p=[0.9, 0.05, 0.05]).astype(np.int32)  # 2: diverged
+    got = run_dones(length, fallen, nonfinite, device, nan_count=11, diverged_count=3)
+    want = reference_dones(length, fallen, nonfinite, nan_count=11, diverged_count=3)
     for g, w in zip(got, want, strict=True):
         np.testing.assert_array_equal(g, w)
     assert got[1].dtype == np.float32 and got[2].dtype == np.float32 and got[3].dtype == np.int32
@@ -297,16 +299,18 @@ def test_compute_dones_matches_reference(device, world_count):
 def test_compute_dones_boundaries(device):
     """max 100. Length before the step: 98 -> 99, running. 99 -> 100, time-out. 99 and fallen on that last
     step -> terminated, not a time-out. 150 (past the max) -> time-out. 0 and nonfinite -> terminated,
-    counted. 99, fallen and nonfinite -> terminated, counted once."""
-    length = np.array([98, 99, 99, 150, 0, 99])
-    fallen = np.array([0, 0, 1, 0, 0, 1])
-    nonfinite = np.array([0, 0, 0, 0, 1, 1])
-    new_length, time_outs, terminated, reset_mask, nan_resets = run_dones(length, fallen, nonfinite, device)
-    np.testing.assert_array_equal(new_length, [99, 100, 100, 151, 1, 100])
-    np.testing.assert_array_equal(time_outs, [0, 1, 0, 1, 0, 0])
-    np.testing.assert_array_equal(terminated, [0, 0, 1, 0, 1, 1])
-    np.testing.assert_array_equal(reset_mask, [0, 1, 1, 1, 1, 1])
+    counted. 99, fallen and nonfinite -> terminated, counted once. 5 and diverged (2) -> terminated, counted
+    apart; 99 and diverged on the last step -> terminated, not a time-out."""
+    length = np.array([98, 99, 99, 150, 0, 99, 5, 99])
+    fallen = np.array([0, 0, 1, 0, 0, 1, 0, 0])
+    nonfinite = np.array([0, 0, 0, 0, 1, 1, 2, 2])
+    new_length, time_outs, terminated, reset_mask, nan_resets, diverged = run_dones(length, fallen, nonfinite, device)
+    np.testing.assert_array_equal(new_length, [99, 100, 100, 151, 1, 100, 6, 100])
+    np.testing.assert_array_equal(time_outs, [0, 1, 0, 1, 0, 0, 0, 0])
+    np.testing.assert_array_equal(terminated, [0, 0, 1, 0, 1, 1, 1, 1])
+    np.testing.assert_array_equal(reset_mask, [0, 1, 1, 1, 1, 1, 1, 1])
     np.testing.assert_array_equal(nan_resets, [2])
+    np.testing.assert_array_equal(diverged, [2])
 
 
 def test_nan_resets_is_a_running_count(device):
@@ -317,10 +321,10 @@ def test_nan_resets_is_a_running_count(device):
     nonfinite = wp.array([1, 0, 1, 1, 0], dtype=wp.int32, device=device)
     outs = [wp.zeros(n, dtype=float, device=device), wp.zeros(n, dtype=float, device=device)]
     reset_mask = wp.zeros(n, dtype=wp.int32, device=device)
-    nan_resets = wp.zeros(1, dtype=wp.int32, device=device)
+    nan_resets, diverged = wp.zeros(1, dtype=wp.int32, device=device), wp.zeros(1, dtype=wp.int32, device=device)
     for _ in range(2):
-        compute_dones(length, fallen, nonfinite, *outs, reset_mask, nan_resets, max_episode_length=10)
-    assert nan_resets.numpy()[0] == 6
+        compute_dones(length, fallen, nonfinite, *outs, reset_mask, nan_resets, diverged, max_episode_length=10)
+    assert nan_resets.numpy()[0] == 6 and diverged.numpy()[0] == 0
     np.testing.assert_array_equal(length.numpy(), 2)
 
 
@@ -329,16 +333,18 @@ def test_compute_dones_validation(device):
     f = wp.zeros(7, dtype=float, device=device)
     one = wp.zeros(1, dtype=wp.int32, device=device)
     with pytest.raises(ValueError, match="^time_outs: expected dtype float32, got int32"):
-        compute_dones(i, i, i, i, f, i, one, max_episode_length=10)
+        compute_dones(i, i, i, i, f, i, one, one, max_episode_length=10)
     with pytest.raises(ValueError, match="^reset_mask: expected dtype int32, got float32"):
-        compute_dones(i, i, i, f, f, f, one, max_episode_length=10)
+        compute_dones(i, i, i, f, f, f, one, one, max_episode_length=10)
     with pytest.raises(ValueError, match=r"^nan_resets: expected shape \(1,\), got \(7,\)"):
-        compute_dones(i, i, i, f, f, i, i, max_episode_length=10)
+        compute_dones(i, i, i, f, f, i, i, one, max_episode_length=10)
+    with pytest.raises(ValueError, match=r"^diverged_resets: expected shape \(1,\), got \(7,\)"):
+        compute_dones(i, i, i, f, f, i, one, i, max_episode_length=10)
     with pytest.raises(ValueError, match=r"^fallen: expected shape \(7,\)"):
-        compute_dones(i, i[:6], i, f, f, i, one, max_episode_length=10)
+        compute_dones(i, i[:6], i, f, f, i, one, one, max_episode_length=10)
     for bad in (0, 10.0, True):
         with pytest.raises(ValueError, match="^max_episode_length: must be an int >= 1"):
-            compute_dones(i, i, i, f, f, i, one, max_episode_length=bad)
+            compute_dones(i, i, i, f, f, i, one, one, max_episode_length=bad)
 
 
 def qd_views(qd_np, device):

@@ -497,6 +497,13 @@ def test_finish_rewards_edge_cases(device):
     np.testing.assert_array_equal(total.numpy(), [0.0, -3.0, -1.0, 0.0])
     empty = wp.zeros(0, dtype=float, device=device)
     finish_rewards(empty, empty, termination_penalty=-1.0)  # no worlds: no launch
+    # an unsound world (non-finite 1, diverged 2) earns 0 before the clip and the penalty: a diverged world's
+    # finite terms are garbage (here -1e6); a sound one keeps its total
+    total = wp.array(np.array([-1e6, -1e6, 2.0, 3.0], np.float32), device=device)
+    terminated = wp.array(np.array([1.0, 1.0, 0.0, 1.0], np.float32), device=device)
+    unsound = wp.array(np.array([2, 1, 0, 0], np.int32), device=device)
+    finish_rewards(total, terminated, termination_penalty=-3.0, unsound=unsound)
+    np.testing.assert_array_equal(total.numpy(), [-3.0, -3.0, 2.0, 0.0])
 
 
 def test_finish_rewards_validation(device):
@@ -507,3 +514,7 @@ def test_finish_rewards_validation(device):
         finish_rewards(total, total, termination_penalty=float("nan"))
     with pytest.raises(ValueError, match="^terminated: expected dtype"):
         finish_rewards(total, wp.zeros(3, dtype=wp.int32, device=device), termination_penalty=-1.0)
+    with pytest.raises(ValueError, match=r"^unsound: expected shape \(3,\), got \(2,\)"):
+        finish_rewards(total, total, termination_penalty=-1.0, unsound=wp.zeros(2, dtype=wp.int32, device=device))
+    with pytest.raises(ValueError, match="^unsound: expected dtype int32"):
+        finish_rewards(total, total, termination_penalty=-1.0, unsound=total)
