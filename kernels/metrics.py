@@ -2,10 +2,10 @@
 
 - ``detect_nonfinite``: per world, 1 if any of base pose, base velocity, joint_q, joint_qd is NaN/inf, 2 if all
   are finite but the world diverged: a joint speed above ``max_joint_speed`` or a base speed above
-  ``max_base_speed`` (a solver blow-up whose state stays finite, e.g. joints at 10^4 rad/s, which feeds the
-  learner rewards of -10^6 and value losses of 10^13 where a NaN would have been caught), else 0. The env
-  resets both kinds of world, counts them apart and zeroes their reward of that step; this is the check that
-  makes the other kernels' NaN policies safe.
+  ``max_base_speed`` (a solver blow-up whose state stays finite: in a 12-18 CPU training run one took the
+  critic's value loss to 1.8e13 in one iteration with no NaN anywhere), else 0. The env resets both kinds of
+  world, counts them apart and zeroes their reward of that step; this is the check that makes the other
+  kernels' NaN policies safe.
 - ``count_solver_overflows``: ``overflow_count[0] +=`` the number of worlds whose solver overflow bitmask
   (SolverMuJoCo's ``OVERFLOW`` observable) has any of ``bits`` set (the scene's: the capacity bits, contacts or
   constraint rows past a buffer and dropped, not the iteration limits); called after every substep it counts

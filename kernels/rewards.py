@@ -609,8 +609,8 @@ def finish_rewards(
     unsound: wp.array | None = None,
 ) -> None:
     """Once per control step, after ``resets.compute_dones``: ``total = 0`` where ``unsound`` (optional,
-    (world_count,) int32, ``metrics.detect_nonfinite``'s flags: a diverged world's finite terms are garbage,
-    e.g. a joint acceleration of 10^6 rad/s^2), ``total = max(total, 0)`` if ``only_positive``, then
+    (world_count,) int32, ``metrics.detect_nonfinite``'s flags: a diverged world's terms are finite but
+    garbage), ``total = max(total, 0)`` if ``only_positive``, then
     ``total += termination_penalty`` where ``terminated`` (world_count,) float 0/1 is set.
 
     total: ``wp.array[float]`` (world_count,), updated in place. termination_penalty: reward units

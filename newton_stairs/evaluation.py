@@ -661,7 +661,7 @@ class HeightResult:
     """Wilson 95 % interval of the success rate."""
     climbed: int
     falls: int
-    """Episodes terminated before their time-out (NaN resets excluded)."""
+    """Episodes terminated before their time-out (NaN and diverged resets excluded)."""
     nonfinite: int
     """Episodes ended by a NaN/inf or diverged state (failures, counted apart)."""
     time_to_climb: float | None
@@ -1230,7 +1230,7 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
         "## Per height",
         "",
         "| policy | task | riser [m] | trials | successes | success [%] | 95 % interval [%] | climbed | falls "
-        "| NaN resets | time to climb [s] | COT (eq. 10) |",
+        "| NaN or diverged resets | time to climb [s] | COT (eq. 10) |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in results:

@@ -361,7 +361,7 @@ def test_nan_world_is_reset_and_counted(envs):
 def test_diverged_world_is_reset_counted_and_earns_nothing(envs):
     """A finite blow-up: world 0's joint at 1e5 rad/s (past terminations.max_joint_speed, 500) is reset like a
     NaN world, counted apart, and its step's reward is the termination penalty alone (its joint-acceleration
-    term alone would be ~ -1e5)."""
+    term, (1e5 rad/s / 0.02 s)^2 x the weight, would dwarf any other)."""
     env = envs["wheeled-stairs"]
     nan_before, before = int(env.nan_resets.numpy()[0]), int(env.diverged_resets.numpy()[0])
     qd = world_view(env, env.scene.state_0.joint_qd)
