@@ -374,9 +374,9 @@ def rescan_checkpoint(src: Path, dst: Path, px: float) -> dict:
     check(isinstance(saved, dict) and "actor_state_dict" in saved and "critic_state_dict" in saved, "checkpoint",
           f"{src} is not an rsl-rl checkpoint (no actor_state_dict / critic_state_dict)")  # fmt: skip
     o = env_cfg.obs
-    n_old = len(make_scan_pattern(o.height_scan_px, o.height_scan_py))
-    n_new = len(make_scan_pattern(px, o.height_scan_py))
-    columns = round(o.height_scan_py / 0.05) + 1  # rays per forward distance (make_scan_pattern's spacing)
+    old = make_scan_pattern(o.height_scan_px, o.height_scan_py)
+    n_old, n_new = len(old), len(make_scan_pattern(px, o.height_scan_py))
+    columns = int((old[:, 0] == 0.0).sum())  # rays per forward distance: those of the first row (x = 0)
     actor = saved["actor_state_dict"]
     std = actor.get("distribution.std_param", actor.get("distribution.log_std_param"))
     check(std is not None, "checkpoint", f"{src}'s actor has no Gaussian std (not an rsl-rl MLP actor)")

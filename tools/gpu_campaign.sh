@@ -13,8 +13,9 @@
 #   bash tools/gpu_campaign.sh multi-gpu [ITERS]          # 1/2/4/8-GPU runs + tools/scaling_report.py
 #
 # GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; SEED_TEACHER (contact-guided) continues a
-# committed teacher checkpoint, SEED_BIPEDS (prior-knowledge) committed biped checkpoints; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and
-# NUM_ENVS (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS / LEVERS and BENCH_EXTRA allow a CPU smoke run;
+# committed teacher checkpoint, SEED_BIPEDS (prior-knowledge) committed biped checkpoints; ROOT moves its
+# pipeline folder (runs/gpu/contact-guided); DEVICE and NUM_ENVS (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS /
+# LEVERS and BENCH_EXTRA allow a CPU smoke run;
 # CAMPAIGN_EXTRA adds flags to the reproduce commands (e.g. "--algo-cfg.matmul-precision high"), CG_EXTRA and
 # PK_EXTRA to the contact-guided or the prior-knowledge one only (e.g. a biped entropy coefficient); SEEDS
 # (default 0) are the contact-guided student seeds, JOBS (default 1) the training runs each pipeline keeps
