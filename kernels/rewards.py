@@ -57,7 +57,7 @@ time-out), as legged_gym and IsaacLab's ``is_terminated`` term do.
 NaN policy: a non-finite term value is written as 0 (and so contributes 0 to ``total``; a non-finite
 weighted total is written as 0 too), so the learner never receives NaN; the env's ``detect_nonfinite``
 (metrics) resets the world and counts it. A diverged world's terms are finite and huge: ``finish_rewards``
-zeroes its total with the same flags.
+zeroes its total with the same flags, and ``update_reward_state`` leaves that step out of its episode sums.
 """
 
 from __future__ import annotations
@@ -298,6 +298,7 @@ def update_reward_state_kernel(
     weights: wp.array[float],
     dt: float,
     contact_threshold: float,
+    unsound: wp.array[wp.int32],
     mask: wp.array[wp.int32],
     # outputs (updated in place)
     feet_air_time: wp.array2d[float],
@@ -311,7 +312,8 @@ def update_reward_state_kernel(
     foot_force [N] -> feet_air_time [s]: 0 for a foot in contact, else += dt; (world_count, foot_count).
     actions -> last_actions: copied; (world_count, action_count).
     joint_qd -> last_joint_qd [rad/s]: copied; (world_count, joint_count).
-    terms (world_count, term_count), weights (term_count,) -> episode_sums += weights * terms.
+    terms (world_count, term_count), weights (term_count,) -> episode_sums += weights * terms, except where
+    unsound (world_count,) int32 is nonzero (empty: everywhere).
     """
     world = wp.tid()
     if not world_is_active(mask, world):
@@ -325,6 +327,9 @@ def update_reward_state_kernel(
         last_actions[world, a] = actions[world, a]
     for joint in range(last_joint_qd.shape[1]):
         last_joint_qd[world, joint] = joint_qd[world, joint]
+    if unsound.shape[0] != 0:
+        if unsound[world] != 0:
+            return
     for k in range(episode_sums.shape[1]):
         episode_sums[world, k] = episode_sums[world, k] + weights[k] * terms[world, k]
 
@@ -553,6 +558,7 @@ def update_reward_state(
     weights: wp.array | None = None,
     episode_sums: wp.array2d | None = None,
     contact_threshold: float = 1.0,
+    unsound: wp.array | None = None,
     mask: wp.array | None = None,
 ) -> None:
     """The step's bookkeeping (one place): feet air time, last actions, last joint velocities, episode sums.
@@ -560,7 +566,9 @@ def update_reward_state(
     Call once per control step after the reward launch (the rewards read the state of the previous
     step). Each (input, state) pair is optional: (foot_force, feet_air_time), (actions, last_actions),
     (joint_qd, last_joint_qd), (terms + weights, episode_sums). episode_sums accumulate the weighted
-    term values (weights * terms), i.e. each term's contribution to the return.
+    term values (weights * terms), i.e. each term's contribution to the return, except in worlds flagged
+    ``unsound`` (optional, (world_count,) int32, ``metrics.detect_nonfinite``'s flags: a NaN or diverged
+    world's terms of this step are garbage, so its episode keeps the sums of its sound steps).
     """
     arrays = {
         "feet_air_time": feet_air_time,
@@ -586,6 +594,7 @@ def update_reward_state(
         check_array("weights", weights, wp.float32, (episode_sums.shape[1],), device)
     else:
         check_optional_array("weights", weights, wp.float32, (None,), device)
+    check_optional_array("unsound", unsound, wp.int32, (world_count,), device)
     check_mask(mask, world_count, device)
     dt = check_positive("dt", dt)
     contact_threshold = check_finite("contact_threshold", contact_threshold)
@@ -594,7 +603,7 @@ def update_reward_state(
     wp.launch(
         update_reward_state_kernel,
         dim=world_count,
-        inputs=[foot_force, actions, joint_qd, terms, weights, dt, contact_threshold, mask],
+        inputs=[foot_force, actions, joint_qd, terms, weights, dt, contact_threshold, unsound, mask],
         outputs=[feet_air_time, last_actions, last_joint_qd, episode_sums],
         device=device,
     )

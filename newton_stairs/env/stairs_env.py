@@ -6,7 +6,7 @@ One control step (all on the env's device, no host synchronisation; captured as 
     actions -> joint targets (legs: default + scale * a, wheels: scale * a)          kernels/joints
     physics substeps + contact sensors                                               scene
     joint state in action order, terrain height, contact features, gates             kernels/*
-    rewards (named weighted terms) + bookkeeping, metrics, falls, NaN check, dones   kernels/rewards, metrics, resets
+    rewards (named weighted terms), metrics, falls, NaN check, dones, bookkeeping   kernels/rewards, metrics, resets
     snapshot finished episodes, curricula (terrain level, command range)             kernels/episode, curriculum
     reset finished worlds: stair boxes of the new level, joint state, commands       kernels/stairs_layout, resets
     heading-hold yaw-rate command (``commands.heading_stiffness > 0``)               kernels/commands
@@ -430,12 +430,6 @@ class StairsEnv(VecEnv):
                 tau_low_down=g.tau_down[0] * w, tau_high_down=g.tau_down[1] * w,
             )  # fmt: skip
         self._rewards()
-        rewards.update_reward_state(
-            dt=self.dt, foot_force=self.contact_norm, feet_air_time=self.feet_air_time,
-            actions=self.applied, last_actions=self.last_actions,
-            joint_qd=self.joint_vel, last_joint_qd=self.last_joint_vel,
-            terms=self.reward_values, weights=self.reward_weights, episode_sums=self.episode_sums,
-        )  # fmt: skip
         t = cfg.terminations
         min_height = t.min_height_fraction * self.robot.standing_base_height
         metrics.accumulate_joint_energy(
@@ -457,6 +451,13 @@ class StairsEnv(VecEnv):
         resets.compute_dones(
             self.episode_length, self.fallen, self.nonfinite, self.time_outs, self.terminated, self.reset_mask,
             self.nan_resets, self.diverged_resets, max_episode_length=self.max_episode_length,
+        )  # fmt: skip
+        rewards.update_reward_state(
+            dt=self.dt, foot_force=self.contact_norm, feet_air_time=self.feet_air_time,
+            actions=self.applied, last_actions=self.last_actions,
+            joint_qd=self.joint_vel, last_joint_qd=self.last_joint_vel,
+            terms=self.reward_values, weights=self.reward_weights, episode_sums=self.episode_sums,
+            unsound=self.nonfinite,  # a NaN or diverged world's step stays out of its episode sums
         )  # fmt: skip
         rewards.finish_rewards(
             self.reward, self.terminated, unsound=self.nonfinite,

@@ -361,9 +361,11 @@ def test_nan_world_is_reset_and_counted(envs):
 def test_diverged_world_is_reset_counted_and_earns_nothing(envs):
     """A finite blow-up: world 0's joint at 1e5 rad/s (past terminations.max_joint_speed, 500) is reset like a
     NaN world, counted apart, and its step's reward is the termination penalty alone (its joint-acceleration
-    term, (1e5 rad/s / 0.02 s)^2 x the weight, would dwarf any other)."""
+    term, (1e5 rad/s / 0.02 s)^2 x the weight, would dwarf any other); the episode logged for it keeps the
+    reward-term sums of its sound steps only."""
     env = envs["wheeled-stairs"]
     nan_before, before = int(env.nan_resets.numpy()[0]), int(env.diverged_resets.numpy()[0])
+    sums_before = env.episode_sums.numpy()[0].copy()
     qd = world_view(env, env.scene.state_0.joint_qd)
     qd[0, 2] = 1e5
     obs, rewards, dones, extras = env.step(torch.zeros(env.num_envs, env.num_actions))
@@ -371,6 +373,8 @@ def test_diverged_world_is_reset_counted_and_earns_nothing(envs):
     assert extras["log"]["/health/diverged_resets"] == before + 1
     assert dones[0] == 1 and extras["time_outs"][0] == 0
     assert rewards[0] == pytest.approx(env.cfg.rewards.termination_penalty)
+    np.testing.assert_array_equal(env.last_sums.numpy()[0], sums_before)  # the diverged step left out
+    assert env.completed.numpy()[0] == 1
     assert world_view(env, env.scene.state_0.joint_qd)[0].abs().max() < 1.0  # reset: at rest again
 
 

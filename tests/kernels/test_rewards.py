@@ -385,6 +385,35 @@ def test_update_reward_state_matches_reference(device, world_count, world_mask):
         np.testing.assert_array_equal(state[key].numpy()[~a], before[~a])
 
 
+def test_update_reward_state_skips_unsound_sums(device):
+    """Worlds flagged unsound (NaN 1 or diverged 2) keep their episode sums; their other state and every
+    sound world's sums update as usual, even when the unsound world's terms are NaN."""
+    f32 = np.float32
+    terms = np.array([[1, 2, 3], [np.nan, 1, 1], [1e12, 5, 6], [7, 8, 9]], f32)
+    weights = np.array([1.0, -2.0, 0.5], f32)
+    sums = np.arange(12, dtype=f32).reshape(4, 3)
+    actions = np.arange(8, dtype=f32).reshape(4, 2)
+    state = {"sums": wp.array(sums, device=device), "last_actions": wp.zeros((4, 2), dtype=float, device=device)}
+    update_reward_state(
+        dt=DT,
+        actions=wp.array(actions, device=device),
+        last_actions=state["last_actions"],
+        terms=wp.array(terms, device=device),
+        weights=wp.array(weights, device=device),
+        episode_sums=state["sums"],
+        unsound=wp.array([0, 1, 2, 0], dtype=wp.int32, device=device),
+    )
+    got = state["sums"].numpy()
+    np.testing.assert_array_equal(got[[1, 2]], sums[[1, 2]])
+    np.testing.assert_allclose(got[[0, 3]], (sums + weights * terms)[[0, 3]], rtol=1e-6)
+    np.testing.assert_array_equal(state["last_actions"].numpy(), actions)
+    with pytest.raises(ValueError, match=r"^unsound: expected shape \(4,\)"):
+        update_reward_state(
+            dt=DT, terms=wp.array(terms, device=device), weights=wp.array(weights, device=device),
+            episode_sums=state["sums"], unsound=wp.zeros(3, dtype=wp.int32, device=device),
+        )  # fmt: skip
+
+
 def test_update_reward_state_partial(device):
     """Only the pairs given are updated (the contact-guided preset has no feet and no action-rate term)."""
     sums = wp.zeros((3, 5), dtype=float, device=device)
