@@ -872,12 +872,19 @@ def max_step_height(
     return StepHeightSearch(good, tuple(probes))
 
 
-def single_step_success(spec: PolicySpec, cfg: EvalCfg, device: str = "cpu") -> Callable[[float], float]:
-    """success_at(height) for :func:`max_step_height`: ``cfg.episodes`` episodes on the single-step terrain."""
+def single_step_success(
+    spec: PolicySpec, cfg: EvalCfg, device: str = "cpu", record: list[HeightResult] | None = None
+) -> Callable[[float], float]:
+    """success_at(height) for :func:`max_step_height`: ``cfg.episodes`` episodes on the single-step terrain;
+    each probe's whole :class:`HeightResult` (climbs, falls, NaN or diverged resets) is appended to ``record``
+    when given."""
 
     def success_at(height: float) -> float:
         one = dataclasses.replace(cfg, riser_heights=(height,), num_steps=1)
-        return evaluate_policies([spec], one, device)[0].heights[0].success_rate
+        result = evaluate_policies([spec], one, device)[0].heights[0]
+        if record is not None:
+            record.append(result)
+        return result.success_rate
 
     return success_at
 

@@ -555,6 +555,10 @@ PAPER_MAX_STEP = {0.0: 0.16, 0.75: 0.42}
 """Max single-step height [m] the prior-knowledge seed reports (Sec. III-B): 0.16 m without the scan,
 0.42 m at P_x = 0.75 m (the other P_x only as "exceeds 0.3 m")."""
 
+PROBE_FIELDS = ("riser_height", "trials", "successes", "success_rate", "climbed", "falls", "nonfinite")
+"""What a max-step result keeps of each probe's evaluation (``probe_results``), so a policy that climbs and
+then falls reads apart from one that never climbs."""
+
 
 @dataclass(frozen=True)
 class SweepCfg:
@@ -749,13 +753,17 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
 
         def measure(spec=spec):
             if cfg.search == "bisect":
+                probed: list = []
                 found = max_step_height(
-                    single_step_success(spec, e, device), cfg.low, cfg.high, cfg.tolerance, cfg.threshold
+                    single_step_success(spec, e, device, probed), cfg.low, cfg.high, cfg.tolerance, cfg.threshold
                 )
-                return {"max_step_height": found.height, "probes": [list(p) for p in found.probes]}
-            result = evaluate_policies([spec], one_step, device)[0]
-            probes = [(h.riser_height, h.success_rate) for h in result.heights]
-            return {"max_step_height": grid_step_height(probes, cfg.threshold), "probes": [list(p) for p in probes]}
+                height, probes = found.height, found.probes
+            else:
+                probed = evaluate_policies([spec], one_step, device)[0].heights
+                probes = [(h.riser_height, h.success_rate) for h in probed]
+                height = grid_step_height(probes, cfg.threshold)
+            details = [{k: getattr(h, k) for k in PROBE_FIELDS} for h in probed]  # climbs and falls per probe
+            return {"max_step_height": height, "probes": [list(p) for p in probes], "probe_results": details}
 
         def cot(spec=spec):
             result = evaluate_policies([spec], stairs, device)[0]
@@ -871,4 +879,21 @@ def format_sweep_markdown(rows: Sequence[dict]) -> str:
             cells.append(f"{100 * c['success_rate']:.1f} % / {value}")
         row = f"| {r['px']:g} | {step} | {'-' if paper is None else f'{paper:.2f}'} | " + " | ".join(cells)
         lines.append(row + " |")
+    probed = [r for r in rows if r.get("probe_results")]  # results measured before it have no probe details
+    if probed:
+        lines += [
+            "",
+            "Max-step probes in probing order: height [m]: success % (climbed / falls / NaN or diverged resets of "
+            f"{probed[0]['probe_results'][0]['trials']} episodes)",
+            "",
+            "| P_x [m] | probes |",
+            "|---|---|",
+        ]
+        for r in probed:
+            cells = [
+                f"{p['riser_height']:.3f}: {100 * p['success_rate']:.0f} % ({p['climbed']} / {p['falls']} / "
+                f"{p['nonfinite']})"
+                for p in r["probe_results"]
+            ]
+            lines.append(f"| {r['px']:g} | " + "; ".join(cells) + " |")
     return "\n".join(lines) + "\n"

@@ -233,11 +233,18 @@ def test_sweep_perception_writes_its_report(tmp_path, capsys):
         # grid search: 0.05 and 0.50 m, each probed once, in one pass
         assert [p[0] for p in r["probes"]] == [0.05, 0.5]
         assert r["max_step_height"] is None or r["max_step_height"] in (0.05, 0.5)
+        # each probe's whole evaluation: the same heights and rates, and its climbs and falls
+        details = r["probe_results"]
+        assert [[p["riser_height"], p["success_rate"]] for p in details] == r["probes"]
+        for p in details:
+            assert p["trials"] == 2 and 0 <= p["successes"] <= p["climbed"] <= 2 and 0 <= p["falls"] <= 2
         assert [c["riser_height"] for c in r["cot"]] == [0.1] and r["cot"][0]["trials"] == 2
     trace = json.loads((report / "px0_trace.json").read_text())
     assert trace["joints"] == [f"{side}_{j}" for side in ("left", "right") for j in ("hip_pitch", "knee", "ankle")]
     assert len(trace["time"]) == len(trace["angle"]) == len(trace["torque"]) >= 1
-    assert "| 0 | " in (report / "sweep.md").read_text() and "0.16" in (report / "sweep.md").read_text()
+    md = (report / "sweep.md").read_text()
+    assert "| 0 | " in md and "0.16" in md
+    assert "| 0.25 | 0.050: " in md and "of 2 episodes" in md  # the probes' section
     capsys.readouterr()
     assert main([*argv, *TINY]) == 0
     statuses = _statuses(capsys.readouterr().out)
@@ -256,6 +263,8 @@ def test_reproduce_prior_knowledge_defers_then_continues(tmp_path, capsys):
     rows = json.loads((tmp_path / "report" / "sweep.json").read_text())["results"]
     assert [r["px"] for r in rows] == [0.0, 0.75] and all(r["search"] == "bisect" for r in rows)
     assert all(r["probes"][0][0] == 0.05 for r in rows)  # bisection probes low first
+    for r in rows:  # every bisection probe's evaluation kept, in probing order
+        assert [[p["riser_height"], p["success_rate"]] for p in r["probe_results"]] == r["probes"]
 
 
 @pytest.mark.parametrize(
@@ -351,3 +360,15 @@ def test_bad_flag_exits_2_with_one_line(argv, flag, tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and err.startswith(f"error: {flag} ")
     assert not list(tmp_path.iterdir())
+
+
+def test_sweep_markdown_lists_probes_where_kept():
+    """The probe section shows climbs and falls per probe; results stored before probe_results existed render
+    as before (no section)."""
+    from newton_stairs.experiments import format_sweep_markdown
+
+    row = {"px": 0.0, "max_step_height": None, "threshold": 0.5, "episodes": 100, "search": "bisect", "cot": []}
+    assert "probes in probing order" not in format_sweep_markdown([row])
+    probe = {"riser_height": 0.05, "trials": 100, "successes": 9, "success_rate": 0.09, "climbed": 97, "falls": 90}
+    md = format_sweep_markdown([row | {"probe_results": [probe | {"nonfinite": 1}]}])
+    assert "| 0 | 0.050: 9 % (97 / 90 / 1) |" in md and "of 100 episodes" in md
