@@ -6,7 +6,7 @@ One control step (all on the env's device, no host synchronisation; captured as 
     actions -> joint targets (legs: default + scale * a, wheels: scale * a)          kernels/joints
     physics substeps + contact sensors                                               scene
     joint state in action order, terrain height, contact features, gates             kernels/*
-    rewards (named weighted terms), metrics, falls, NaN check, dones, bookkeeping   kernels/rewards, metrics, resets
+    rewards (named weighted terms), metrics, falls, NaN check, dones, bookkeeping    kernels/rewards, metrics, resets
     snapshot finished episodes, curricula (terrain level, command range)             kernels/episode, curriculum
     reset finished worlds: stair boxes of the new level, joint state, commands       kernels/stairs_layout, resets
     heading-hold yaw-rate command (``commands.heading_stiffness > 0``)               kernels/commands
