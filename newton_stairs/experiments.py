@@ -560,6 +560,11 @@ PROBE_FIELDS = ("riser_height", "trials", "successes", "success_rate", "climbed"
 then falls reads apart from one that never climbs."""
 
 
+def probe_results(heights: Sequence) -> list[dict]:
+    """The ``PROBE_FIELDS`` of each probe's ``HeightResult``, JSON-ready, in probing order."""
+    return [{k: getattr(h, k) for k in PROBE_FIELDS} for h in heights]
+
+
 @dataclass(frozen=True)
 class SweepCfg:
     """``newton-stairs sweep perception`` / ``reproduce prior-knowledge``."""
@@ -762,7 +767,7 @@ def sweep_perception(cfg: SweepCfg, progress: Callable[[str], None] = print) -> 
                 probed = evaluate_policies([spec], one_step, device)[0].heights
                 probes = [(h.riser_height, h.success_rate) for h in probed]
                 height = grid_step_height(probes, cfg.threshold)
-            details = [{k: getattr(h, k) for k in PROBE_FIELDS} for h in probed]  # climbs and falls per probe
+            details = probe_results(probed)  # climbs and falls per probe
             return {"max_step_height": height, "probes": [list(p) for p in probes], "probe_results": details}
 
         def cot(spec=spec):

@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from newton_stairs.evaluation import EvalCfg, checkpoint_spec, max_step_height, single_step_success
-from newton_stairs.experiments import PROBE_FIELDS
+from newton_stairs.experiments import probe_results
 
 HERE = Path(__file__).parent
 for arg in sys.argv[1:]:
@@ -19,7 +19,7 @@ for arg in sys.argv[1:]:
     spec = checkpoint_spec(Path(checkpoint))
     probed = []
     found = max_step_height(single_step_success(spec, EvalCfg(episodes=100), record=probed), tolerance=0.01)
-    details = [{k: getattr(h, k) for k in PROBE_FIELDS} for h in probed]
+    details = probe_results(probed)
     row = {"checkpoint": checkpoint, "max_step_height": found.height, "probe_results": details}
     out = HERE / "max_step" / f"{label}.json"
     out.parent.mkdir(exist_ok=True)
