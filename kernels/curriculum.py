@@ -3,7 +3,10 @@
 Terrain levels (legged_gym's ``_update_terrain_curriculum``): when a world is reset, before its state is
 reset, it moves up one level if it climbed the stairs this episode (``metrics.update_stair_progress``'s
 latched ``climbed``), down one level (floor 0) if its base travelled less than half the distance its
-command asked for (``distance < 0.5 * command_distance``), else it stays. A world at the top level that
+command asked for (``distance < 0.5 * command_distance``, distance counted in the commanded direction:
+``episode.compute_progress``), else it stays. A world commanded backwards, away from the stairs, that walks
+back as asked keeps its level (legged_gym's norm of the travelled distance would move it up on its
+pyramids, where every direction meets stairs; here only a climb does). A world at the top level that
 climbed again goes to a uniformly random level in [0, L-1], so that the top level does not collect every
 world and the easy levels stay visited. The current level is clamped to [0, L-1] before the update.
 NaN policy: a non-finite distance or command distance (a world that blew up) leaves the level as it was:
@@ -52,8 +55,8 @@ def update_terrain_levels_kernel(
 
     Launch with dim=(world_count,).
     reset_mask: (world_count,), nonzero = the world is reset this step. distance: [m], base x travelled
-    this episode, (world_count,). command_distance: [m], |commanded forward speed| * episode time,
-    (world_count,). climbed: (world_count,) int32 flag. seed: (1,) device RNG seed.
+    this episode in the commanded x direction, (world_count,). command_distance: [m], |commanded forward
+    speed| * episode time, (world_count,). climbed: (world_count,) int32 flag. seed: (1,) device RNG seed.
     num_levels: L >= 1. level: (world_count,) in [0, L-1].
     """
     world = wp.tid()
@@ -150,7 +153,8 @@ def update_terrain_levels(
 ) -> None:
     """Terrain curriculum for the worlds being reset (``reset_mask`` != 0); call before their state reset.
 
-    distance: ``wp.array[float]`` (world_count,) [m], base x travelled this episode. command_distance:
+    distance: ``wp.array[float]`` (world_count,) [m], base x travelled this episode in the commanded x
+    direction (``episode.compute_progress``). command_distance:
     ``wp.array[float]`` (world_count,) [m], |commanded speed| * episode time. climbed: ``wp.array[wp.int32]``
     (world_count,). level: ``wp.array[wp.int32]`` (world_count,), updated in place. seed:
     ``wp.array[wp.int32]`` (1,), read on device. num_levels: L >= 1.

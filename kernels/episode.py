@@ -1,8 +1,11 @@
 """Per-episode bookkeeping of the env: progress along the stairs, wheel/foot contact features, and the
 snapshot of each finished episode that the logs read (no host synchronisation in the step).
 
-- ``compute_progress``: distance travelled along world +x since the reset, ``x - x_start`` [m], and the
-  commanded distance ``|v_cmd_x| * episode_length * dt`` [m] (the terrain curriculum compares them).
+- ``compute_progress``: distance travelled along world x in the commanded direction since the reset,
+  ``(x - x_start) * sign(v_cmd_x)`` [m], and the commanded distance ``|v_cmd_x| * episode_length * dt`` [m]
+  (the terrain curriculum compares them). With the plain ``x - x_start`` every world commanded backwards
+  (the biped's command range reaches -1 m/s) fell short of half its commanded distance and moved down a
+  level whatever its skill: 40 % of the biped's episodes at the range [-1.0, 1.5] m/s.
 - ``compute_contact_features``: per contact body (wheel or foot) the force norm [N] (rewards' foot
   contact) and a privileged feature row for the critic: the force vectors divided by the robot's weight
   (so about 0.5 per supporting wheel) and the world's friction coefficient.
@@ -36,12 +39,17 @@ def compute_progress_kernel(
 ):
     """Launch with dim=(world_count,). base_pose: world frame, (world_count,). x_start: [m] (world_count,).
     commands: (world_count, >= 1), column 0 = v_cmd_x [m/s]. episode_length: control steps (world_count,).
-    dt: control step [s]. distance, command_distance: [m] (world_count,)."""
+    dt: control step [s]. distance, command_distance: [m] (world_count,).
+
+    distance is the base's x travel in the direction of the x command: (x - x_start) * sign(v_cmd_x), so a
+    world commanded backwards that walked backwards made progress, and a zero command gives 0."""
     world = wp.tid()
     if not world_is_active(mask, world):
         return
-    distance[world] = wp.transform_get_translation(base_pose[world])[0] - x_start[world]
-    command_distance[world] = wp.abs(commands[world, 0]) * float(episode_length[world]) * dt
+    v = commands[world, 0]
+    direction = wp.where(v > 0.0, 1.0, wp.where(v < 0.0, -1.0, 0.0))
+    distance[world] = (wp.transform_get_translation(base_pose[world])[0] - x_start[world]) * direction
+    command_distance[world] = wp.abs(v) * float(episode_length[world]) * dt
 
 
 @wp.kernel(enable_backward=False)

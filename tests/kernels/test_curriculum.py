@@ -56,6 +56,42 @@ def run_levels(d, device, seed=0):
     return level.numpy()
 
 
+def test_backward_command_walked_back_keeps_its_level(device):
+    """compute_progress -> update_terrain_levels: a world commanded backwards (away from the stairs) that
+    walked back as asked keeps its level; one that stood still, or walked forward against the command
+    without climbing, moves down; a forward world that walked on without climbing keeps its level."""
+    from newton_stairs.kernels.episode import compute_progress
+
+    x = np.array([-2.0, 0.0, 2.0, 2.0], np.float32)
+    v = np.array([-0.5, -0.5, -0.5, 0.5], np.float32)
+    poses = np.zeros((4, 7), np.float32)
+    poses[:, 0], poses[:, 2], poses[:, 6] = x, 0.5, 1.0
+    commands = np.zeros((4, 3), np.float32)
+    commands[:, 0] = v
+    distance = wp.zeros(4, dtype=wp.float32, device=device)
+    command_distance = wp.zeros(4, dtype=wp.float32, device=device)
+    compute_progress(
+        wp.array(poses, dtype=wp.transform, device=device),
+        wp.zeros(4, dtype=wp.float32, device=device),
+        wp.array(commands, device=device),
+        wp.full(4, 200, dtype=wp.int32, device=device),  # 4 s: 2 m asked for
+        distance,
+        command_distance,
+        dt=0.02,
+    )
+    level = wp.full(4, 3, dtype=wp.int32, device=device)
+    update_terrain_levels(
+        wp.ones(4, dtype=wp.int32, device=device),
+        distance,
+        command_distance,
+        wp.zeros(4, dtype=wp.int32, device=device),
+        level,
+        wp.zeros(1, dtype=wp.int32, device=device),
+        num_levels=LEVEL_COUNT,
+    )
+    np.testing.assert_array_equal(level.numpy(), [3, 2, 2, 3])
+
+
 @pytest.mark.parametrize("world_count", WORLD_COUNTS)
 def test_terrain_levels_match_reference(device, world_count):
     rng = np.random.default_rng(world_count)

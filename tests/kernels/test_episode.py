@@ -32,10 +32,34 @@ def test_progress_matches_reference(device, world_count, npref, world_mask):
         mask=mask,
     )
     active = mask_np != 0
-    expect_d = np.where(active, poses[:, 0] - x_start, -9.0)
+    expect_d = np.where(active, (poses[:, 0] - x_start) * np.sign(commands[:, 0]), -9.0)
     expect_c = np.where(active, np.abs(commands[:, 0]) * length * 0.02, -9.0)
     np.testing.assert_allclose(distance.numpy(), expect_d, rtol=1e-5, atol=1e-5)
     np.testing.assert_allclose(command_distance.numpy(), expect_c, rtol=1e-5, atol=1e-5)
+
+
+def test_progress_counts_in_the_commanded_direction(device):
+    """Forward 1 m on a forward command, back 1 m on a backward one: both +1 m; a zero command gives 0, and
+    standing still on a backward command gives 0 (short of half its commanded distance)."""
+    x = np.array([1.0, -1.0, 1.0, 0.0, -1.0], np.float32)
+    v = np.array([0.5, -0.5, 0.0, -0.5, 0.5], np.float32)
+    poses = np.zeros((5, 7), np.float32)
+    poses[:, 0], poses[:, 2], poses[:, 6] = x, 0.5, 1.0
+    commands = np.zeros((5, 3), np.float32)
+    commands[:, 0] = v
+    distance = wp.zeros(5, dtype=wp.float32, device=device)
+    command_distance = wp.zeros(5, dtype=wp.float32, device=device)
+    compute_progress(
+        wp.array(poses, dtype=wp.transform, device=device),
+        wp.zeros(5, dtype=wp.float32, device=device),
+        wp.array(commands, device=device),
+        wp.full(5, 100, dtype=wp.int32, device=device),
+        distance,
+        command_distance,
+        dt=0.02,
+    )
+    np.testing.assert_allclose(distance.numpy(), [1.0, 1.0, 0.0, 0.0, -1.0])
+    np.testing.assert_allclose(command_distance.numpy(), [1.0, 1.0, 0.0, 1.0, 1.0])
 
 
 def test_progress_nan_pose_gives_nan_distance(device):
