@@ -366,6 +366,12 @@ class ObsCfg:
     """Lateral extent P_y [m]."""
     critic_scan_px: float = 1.0
     """Forward extent of the critic's privileged height scan [m]."""
+    height_scan_offset: float | None = None
+    """[m] Subtracted from every scan reading (base z - terrain z, policy and critic) before its scale (5 per m)
+    and clip (+-5, i.e. +-1 m); None: the robot's standing base height, so flat ground reads about 0 and the clip
+    leaves 1 m up and down (legged_gym subtracts its robot's 0.5 m). Runs saved before this field existed used 0:
+    their flat readings sat at the clip, and the biped's (standing base 1.13 m) risers under about 0.13 m read as
+    flat ground (results/cpu_pilot_2026-12-18c_perceived/). A resumed checkpoint keeps the offset it trained with."""
     base_lin_vel_in_policy: bool = True
     noise: bool = False
     """Uniform observation noise on the policy group (scales in ObsCfg.noise_scales)."""
@@ -386,6 +392,11 @@ class ObsCfg:
         check(self.height_scan_py > 0, "obs.height_scan_py", f"must be > 0, got {self.height_scan_py}")
         check(
             0 < self.critic_scan_px <= 1.25, "obs.critic_scan_px", f"must be in (0, 1.25] m, got {self.critic_scan_px}"
+        )
+        check(
+            self.height_scan_offset is None or math.isfinite(self.height_scan_offset),
+            "obs.height_scan_offset",
+            f"must be finite [m] or None (the robot's standing base height), got {self.height_scan_offset}",
         )
 
 

@@ -200,6 +200,7 @@ def make_runner(cfg: TrainCfg, env, log_dir: Path, device: str):
             saved["infos"] = {**(infos or {}), CURRICULA_KEY: self.env.curriculum_state()}
             if self.wheel_init_noise_std is not None:
                 saved["infos"][WHEEL_STD_KEY] = self.wheel_init_noise_std
+            saved["infos"][SCAN_OFFSET_KEY] = self.env.scan_offset
             tmp = f"{path}.tmp"
             torch.save(saved, tmp)
             os.replace(tmp, path)  # atomic on POSIX: readers see the old file or the whole new one
@@ -230,6 +231,22 @@ def _with_teacher_command_frame(cfg: TrainCfg, env_cfg: EnvCfg) -> EnvCfg:
     return env_cfg if frame is None else dataclasses.replace(env_cfg, teacher_command_frame=frame)
 
 
+def _with_checkpoint_scan_offset(env_cfg: EnvCfg, checkpoint: Path, progress) -> EnvCfg:
+    """``env_cfg`` with the height-scan offset the checkpoint's policy read (its infos; 0 when it predates the
+    offset): the readings are part of what the policy learned, so a resume keeps them whatever the config asks."""
+    import torch
+
+    infos = torch.load(checkpoint, map_location="cpu", weights_only=False).get("infos") or {}
+    offset = float(infos.get(SCAN_OFFSET_KEY, 0.0))
+    if env_cfg.obs.height_scan_offset != offset:
+        progress(
+            f"{checkpoint} read its height scan with offset {offset:g} m"
+            f"{'' if SCAN_OFFSET_KEY in infos else ' (saved before the offset existed)'}: the resumed run keeps it"
+        )
+        env_cfg = dataclasses.replace(env_cfg, obs=dataclasses.replace(env_cfg.obs, height_scan_offset=offset))
+    return env_cfg
+
+
 def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
     """Trains (or resumes) a run; returns the run folder. ``env_cfg`` replaces the task preset's env config
     (e.g. a height-scan length the preset lacks); it is saved in config.json, so export and eval rebuild it."""
@@ -256,13 +273,15 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         # broadcast by rsl-rl, so the torch seed only changes the sampled actions
         env_cfg = dataclasses.replace(env_cfg, seed=env_cfg.seed + 1000 * dist.rank)
     torch.manual_seed(cfg.seed + (0 if dist is None else 1000 * dist.rank))
+    resume = latest_checkpoint(run_dir)
+    if resume is not None:
+        env_cfg = _with_checkpoint_scan_offset(env_cfg, resume, progress)
     env = StairsEnv(env_cfg, device)
     try:
         runner = make_runner(cfg, env, run_dir, device)
     except TeacherCheckpointError as err:
         # one line on the CLI before any training: "error: --teacher-checkpoint teacher checkpoint X: ..."
         raise ConfigError("teacher_checkpoint", str(err)) from err
-    resume = latest_checkpoint(run_dir)
     if resume is not None:
         load_cfg = None
         if OPTIMIZER_KEY not in torch.load(resume, map_location="cpu", weights_only=False):
@@ -317,6 +336,10 @@ def set_action_std(actor, actions: slice, std: float) -> None:
 WHEEL_STD_KEY = "wheel_init_noise_std"
 """Where a checkpoint's ``infos`` keep the wheel actions' initial std a run set (``AlgoCfg.wheel_init_noise_std``),
 so that a resume does not set it again."""
+
+SCAN_OFFSET_KEY = "height_scan_offset"
+"""Where a checkpoint's ``infos`` keep the height-scan offset [m] its policy read (``StairsEnv.scan_offset``); a
+checkpoint without it was saved before the offset existed and read 0."""
 
 CURRICULA_KEY = "curricula"
 """Where a checkpoint's ``infos`` keep :meth:`StairsEnv.curriculum_state` (terrain levels, command range, random
@@ -468,8 +491,10 @@ def load_run_config(run_dir: Path) -> tuple[TrainCfg, EnvCfg]:
         train_raw["teacher_checkpoint"] = None  # not needed to rebuild the student for export or evaluation
         train_raw["algo"] = "ppo"
     env_raw = dict(raw["env"])
-    # runs saved before CommandCfg.frame existed tracked base-frame commands
+    # runs saved before CommandCfg.frame existed tracked base-frame commands, before ObsCfg.height_scan_offset
+    # read their height scans with no offset
     env_raw["commands"] = {"frame": "base"} | env_raw.get("commands", {})
+    env_raw["obs"] = {"height_scan_offset": 0.0} | env_raw.get("obs", {})
     return TrainCfg(**train_raw), _rebuild(TASKS[raw["env"]["task"]](), env_raw)
 
 

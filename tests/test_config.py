@@ -11,6 +11,7 @@ from newton_stairs.config import (
     TREAD_DEPTH_RANGE,
     CommandCfg,
     ConfigError,
+    ObsCfg,
     RobotCfg,
     SimCfg,
     TerrainCfg,
@@ -50,6 +51,14 @@ def test_command_frame_names_the_field():
     with pytest.raises(ConfigError) as err:
         CommandCfg(frame="heading")
     assert err.value.field == "commands.frame" and "'base' or 'world'" in str(err.value)
+
+
+@pytest.mark.parametrize("offset", [float("nan"), float("inf")])
+def test_height_scan_offset_names_the_field(offset):
+    assert ObsCfg().height_scan_offset is None and ObsCfg(height_scan_offset=-0.2).height_scan_offset == -0.2
+    with pytest.raises(ConfigError) as err:
+        ObsCfg(height_scan_offset=offset)
+    assert err.value.field == "obs.height_scan_offset" and "standing base height" in str(err.value)
 
 
 @pytest.mark.parametrize(

@@ -46,8 +46,11 @@ WHEELS = ("left_wheel", "right_wheel")
 LOG_EPISODE_KEYS = ("success", "climbed")
 
 
-def policy_terms(cfg: EnvCfg, leg_count: int, joint_count: int, action_count: int, ray_count: int) -> list:
-    """The ``policy`` group's terms for a task; the teacher group of the student task reuses it."""
+def policy_terms(
+    cfg: EnvCfg, leg_count: int, joint_count: int, action_count: int, ray_count: int, scan_offset: float = 0.0
+) -> list:
+    """The ``policy`` group's terms for a task; the teacher group of the student task reuses it. scan_offset: [m]
+    subtracted from the height scan's readings (``obs.height_scan_offset`` resolved: ``StairsEnv.scan_offset``)."""
     from newton_stairs.kernels.observations import ObsTerm
 
     noise = dict(cfg.obs.noise_scales) if cfg.obs.noise else {}
@@ -64,7 +67,7 @@ def policy_terms(cfg: EnvCfg, leg_count: int, joint_count: int, action_count: in
         ObsTerm("last_actions", action_count, 1.0),
     ]
     if ray_count:
-        terms.append(ObsTerm("height_scan", ray_count, 5.0, noise.get("height_scan", 0.0), 5.0))
+        terms.append(ObsTerm("height_scan", ray_count, 5.0, noise.get("height_scan", 0.0), 5.0, scan_offset))
     return terms
 
 
@@ -233,11 +236,14 @@ class StairsEnv(VecEnv):
         self.critic_pattern = wp.array(critic_pattern.astype(np.float32), dtype=wp.vec2, device=d)
         self.policy_scan = zeros((n, len(policy_pattern)))
         self.critic_scan = zeros((n, len(critic_pattern)))
+        self.scan_offset = float(robot.standing_base_height if o.height_scan_offset is None else o.height_scan_offset)
+        """[m] subtracted from every height-scan reading (``obs.height_scan_offset`` resolved)."""
+        scan = ObsTerm("height_scan", len(critic_pattern), 5.0, 0.0, 5.0, self.scan_offset)
         self.layouts = {
-            "policy": ObsLayout(policy_terms(cfg, self.leg_count, self.joint_count, a, len(policy_pattern))),
-            "critic": ObsLayout(
-                [ObsTerm("base_lin_vel_b", 3, 2.0), ObsTerm("height_scan", len(critic_pattern), 5.0, 0.0, 5.0)]
+            "policy": ObsLayout(
+                policy_terms(cfg, self.leg_count, self.joint_count, a, len(policy_pattern), self.scan_offset)
             ),
+            "critic": ObsLayout([ObsTerm("base_lin_vel_b", 3, 2.0), scan]),
         }
         self.has_teacher = robot.kind == "wheeled_biped" and not cfg.hold_wheels
         if self.has_teacher:

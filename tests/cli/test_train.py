@@ -96,6 +96,35 @@ def test_a_checkpoint_without_curricula_resumes_with_fresh_ones(tmp_path, teache
     assert "curricula" in torch.load(run / "model_2.pt", weights_only=False)["infos"]
 
 
+def test_a_resume_keeps_the_height_scan_offset_its_checkpoint_read(tmp_path, teacher_run, capsys):
+    """A fresh run reads its scans with the robot's standing base height subtracted and says so in every
+    checkpoint; a checkpoint saved before the offset existed read 0, and resuming it keeps 0 (config.json
+    too); a config.json without the field loads as 0."""
+    import shutil
+
+    from newton_stairs.runner import SCAN_OFFSET_KEY, load_run_config
+
+    fresh = torch.load(teacher_run / "model_1.pt", weights_only=False)["infos"][SCAN_OFFSET_KEY]
+    assert json.loads((teacher_run / "config.json").read_text())["env"]["obs"]["height_scan_offset"] is None
+    assert 0.3 < fresh < 1.0  # the wheeled biped's standing base height [m]
+    run = tmp_path / "teacher"
+    shutil.copytree(teacher_run, run)
+    (run / "model_0.pt").unlink()
+    saved = torch.load(run / "model_1.pt", weights_only=False)
+    del saved["infos"][SCAN_OFFSET_KEY]
+    torch.save(saved, run / "model_1.pt")
+    capsys.readouterr()
+    assert main(["train", "--algo", "teacher", "--run-dir", str(run), *SMALL, "--max-iterations", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "read its height scan with offset 0 m (saved before the offset existed): the resumed run keeps it" in out
+    assert torch.load(run / "model_2.pt", weights_only=False)["infos"][SCAN_OFFSET_KEY] == 0.0
+    config = json.loads((run / "config.json").read_text())
+    assert config["env"]["obs"]["height_scan_offset"] == 0.0
+    del config["env"]["obs"]["height_scan_offset"]
+    (run / "config.json").write_text(json.dumps(config))
+    assert load_run_config(run)[1].obs.height_scan_offset == 0.0
+
+
 def test_slimmed_checkpoint_keeps_the_weights_and_resumes(tmp_path, teacher_run, capsys, run_tool):
     import shutil
 

@@ -116,6 +116,30 @@ def _teleport(env, world, x, z_over_terrain=None, vx=0.0):
     qd[world, 0] = vx
 
 
+@pytest.mark.parametrize("offset", [None, 0.0])
+def test_height_scan_sees_a_5cm_riser_ahead(offset):
+    """The default offset (the standing base height): flat ground reads about 0 and a 5 cm riser 0.4 m ahead
+    lowers the rays past it by 5 x 0.05; offset 0 (every run before the offset) reads the flat and that riser
+    alike, at the clip (5.0): the biped's base stands 1.13 m over the ground, past the clip's 1 m."""
+    obs = dataclasses.replace(biped_stairs().obs, height_scan_offset=offset)
+    env = make("biped-stairs", num_envs=1, obs=obs)
+    assert env.scan_offset == (env.robot.standing_base_height if offset is None else 0.0)
+    assert env.robot.standing_base_height == pytest.approx(1.127, abs=0.001)
+    env.reset(levels=[0])
+    riser = float(env.terrain.levels[0].first_riser_x)
+    assert env.terrain.levels[0].riser_height == pytest.approx(0.05)
+    _teleport(env, 0, riser - 0.4)
+    env.step(torch.zeros(1, env.num_actions))
+    scan = env.obs["policy"][0, env.layouts["policy"].slice("height_scan")].numpy()
+    ahead = env.policy_pattern.numpy()[:, 0]
+    near, far = scan[ahead < 0.35], scan[ahead > 0.45]
+    if offset is None:
+        assert np.abs(near).max() < 0.3  # the base within 6 cm of its standing height
+        assert far.mean() - near.mean() == pytest.approx(-5.0 * 0.05, abs=0.02)
+    else:
+        np.testing.assert_array_equal(scan, 5.0)
+
+
 @pytest.mark.parametrize("frame", ["world", "base"])
 def test_command_frame_reaches_the_reward_and_the_policy(frame, npref):
     """A robot yawed +90 deg and driving along world +y: with world-frame commands the policy sees the +x
