@@ -238,11 +238,14 @@ def _with_checkpoint_scan_offset(env_cfg: EnvCfg, checkpoint: Path, progress) ->
 
     infos = torch.load(checkpoint, map_location="cpu", weights_only=False).get("infos") or {}
     offset = float(infos.get(SCAN_OFFSET_KEY, 0.0))
-    if env_cfg.obs.height_scan_offset != offset:
-        progress(
-            f"{checkpoint} read its height scan with offset {offset:g} m"
-            f"{'' if SCAN_OFFSET_KEY in infos else ' (saved before the offset existed)'}: the resumed run keeps it"
-        )
+    asked = env_cfg.obs.height_scan_offset
+    if asked != offset:
+        # asked None (the default) with the offset saved is the ordinary resume of a run begun with the default
+        if asked is not None or SCAN_OFFSET_KEY not in infos:
+            progress(
+                f"{checkpoint} read its height scan with offset {offset:g} m"
+                f"{'' if SCAN_OFFSET_KEY in infos else ' (saved before the offset existed)'}: the resumed run keeps it"
+            )
         env_cfg = dataclasses.replace(env_cfg, obs=dataclasses.replace(env_cfg.obs, height_scan_offset=offset))
     return env_cfg
 

@@ -110,6 +110,12 @@ def test_a_resume_keeps_the_height_scan_offset_its_checkpoint_read(tmp_path, tea
     run = tmp_path / "teacher"
     shutil.copytree(teacher_run, run)
     (run / "model_0.pt").unlink()
+    plain = tmp_path / "plain"  # an ordinary resume keeps the offset it saved and says nothing of it
+    shutil.copytree(run, plain)
+    capsys.readouterr()
+    assert main(["train", "--algo", "teacher", "--run-dir", str(plain), *SMALL, "--max-iterations", "3"]) == 0
+    assert "height scan" not in capsys.readouterr().out
+    assert torch.load(plain / "model_2.pt", weights_only=False)["infos"][SCAN_OFFSET_KEY] == fresh
     saved = torch.load(run / "model_1.pt", weights_only=False)
     del saved["infos"][SCAN_OFFSET_KEY]
     torch.save(saved, run / "model_1.pt")
@@ -145,6 +151,9 @@ def test_slimmed_checkpoint_keeps_the_weights_and_resumes(tmp_path, teacher_run,
     out = capsys.readouterr().out
     assert "holds no optimizer state" in out and "continuing at iteration 2" in out
     assert torch.load(run / "model_2.pt", weights_only=False)["iter"] == 2
+    copy = tmp_path / "results" / "new" / "model_2.pt"  # --out into a folder that does not exist yet
+    done = run_tool("slim_checkpoint", [str(run / "model_2.pt"), "--out", str(copy)], tmp_path)
+    assert done.returncode == 0 and torch.load(copy, weights_only=False)["iter"] == 2, done.stderr
     # bad input: one line naming the flag, exit 2
     bad = run_tool("slim_checkpoint", [str(run / "model_2.pt")], tmp_path)
     assert bad.returncode == 2 and bad.stderr.strip().startswith("error: --out:"), bad.stderr
