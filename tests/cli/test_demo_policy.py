@@ -110,6 +110,15 @@ def test_demo_default_policy_on_two_worlds(tmp_path, capsys):
     assert not (out / "episode.usda").exists() and (out / "gates.png").is_file()
 
 
+@pytest.mark.parametrize("name", ["biped-px0.75", "biped-px0"])
+def test_shipped_bipeds_read_the_height_scan_they_were_trained_with(name):
+    """The shipped bipeds learned on scans without an offset (their config.json predates the field): loading one
+    rebuilds its env with offset 0, not the default standing-height offset of new runs."""
+    from newton_stairs.evaluation import checkpoint_spec
+
+    assert checkpoint_spec(REPO_ROOT / "policies" / name / "policy.pt").task_cfg.obs.height_scan_offset == 0.0
+
+
 def test_play_records_a_shipped_policy_as_usd(tmp_path, capsys):
     out = tmp_path / "ep.usda"
     policy = REPO_ROOT / "policies" / "biped-px0.75" / "policy.pt"
