@@ -353,9 +353,10 @@ OPTIMIZER_KEY = "optimizer_state_dict"
 
 
 def slim_checkpoint(src: Path, dst: Path) -> tuple[int, int]:
-    """Writes ``src`` without the policy's optimizer state to ``dst`` (atomically; ``dst`` may be ``src``): the
-    weights, iteration and infos that evaluation, export, a teacher and a resume need, at a third of the
-    size, for committing. A run resumed from it restarts Adam's moments. Returns (bytes before, after)."""
+    """Writes ``src`` without the policy's optimizer state to ``dst`` (atomically; ``dst`` may be ``src``; its
+    folder is created): the weights, iteration and infos that evaluation, export, a teacher and a resume need,
+    at a third of the size, for committing. A run resumed from it restarts Adam's moments. Returns (bytes
+    before, after)."""
     import torch
 
     src, dst = Path(src), Path(dst)
@@ -365,6 +366,7 @@ def slim_checkpoint(src: Path, dst: Path) -> tuple[int, int]:
           f"{src} is not an rsl-rl checkpoint (no actor_state_dict)")  # fmt: skip
     before = src.stat().st_size
     slim = {k: v for k, v in saved.items() if k != OPTIMIZER_KEY}
+    dst.parent.mkdir(parents=True, exist_ok=True)
     tmp = dst.with_name(dst.name + ".tmp")
     torch.save(slim, tmp)
     os.replace(tmp, dst)

@@ -35,7 +35,6 @@ def main(args: Args) -> None:
     check(args.out is None or len(args.checkpoints) == 1, "out", "--out takes one checkpoint; use --in-place")
     for src in args.checkpoints:
         dst = args.out or src
-        dst.parent.mkdir(parents=True, exist_ok=True)
         before, after = slim_checkpoint(src, dst)
         print(f"{src} -> {dst}: {before / 2**20:.1f} -> {after / 2**20:.1f} MiB")
 
