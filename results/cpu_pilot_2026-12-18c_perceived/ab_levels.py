@@ -10,8 +10,12 @@
 import argparse
 import gzip
 import json
-import re
+import math
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parents[1] / "campaign_2026-12-17e_h100"))
+from progress import rows as log_rows  # noqa: E402  (the rsl-rl stdout parser of that folder)
 
 KEYS = ("/terrain/level", "/terrain/riser_height", "/episode/climbed", "/episode/success")
 parser = argparse.ArgumentParser()
@@ -22,20 +26,9 @@ args = parser.parse_args()
 
 
 def iterations(path: Path) -> dict[int, dict[str, float]]:
-    """{iteration: {key: value}} from an rsl-rl console log."""
+    """{iteration: {key: value}} of the iterations that logged every key, from an rsl-rl console log."""
     text = (gzip.open(path, "rt") if path.suffix == ".gz" else path.open()).read()
-    text = re.sub(r"\x1b\[[0-9;]*m", "", text)
-    rows, it = {}, None
-    for line in text.splitlines():
-        m = re.search(r"Learning iteration (\d+)/", line)
-        if m:
-            it = int(m.group(1))
-            rows[it] = {}
-            continue
-        m = re.match(r"\s*(/[\w/]+): (-?[\d.]+)", line)
-        if it is not None and m and m.group(1) in KEYS:
-            rows[it][m.group(1)] = float(m.group(2))
-    return rows
+    return {it: v for it, v in log_rows(text, KEYS) if not any(math.isnan(x) for x in v.values())}
 
 
 result = {}
@@ -47,7 +40,7 @@ for arg in args.logs:
     first = min(rows)
     windows = []
     for lo in range(first, max(rows) + 1, args.window):
-        its = [i for i in rows if lo <= i < lo + args.window and len(rows[i]) == len(KEYS)]
+        its = [i for i in rows if lo <= i < lo + args.window]
         if not its:
             continue
         means = {k: sum(rows[i][k] for i in its) / len(its) for k in KEYS}
