@@ -18,13 +18,11 @@ from pathlib import Path
 
 import torch
 from pxr import Usd
+from scan_dims import SCALE, scan_spans  # this folder's module (the script's folder is on sys.path)
 
 from newton_stairs.assets import STANDING_HEIGHT_KEY
 from newton_stairs.config import RobotCfg
-from newton_stairs.kernels.height_scan import make_scan_pattern
 from newton_stairs.runner import SCAN_OFFSET_KEY
-
-SCALE = 5.0  # the height scan's observation scale (env.stairs_env.policy_terms, the critic layout)
 
 parser = argparse.ArgumentParser()
 parser.add_argument("checkpoint", type=Path)
@@ -38,17 +36,10 @@ assert obs.get("height_scan_offset", 0.0) in (None, 0.0), "already has an offset
 usd = RobotCfg(kind=robot["kind"], usd_path=robot["usd_path"]).resolved_usd_path
 stage = Usd.Stage.Open(str(usd))
 offset = float(stage.GetDefaultPrim().GetCustomDataByKey(STANDING_HEIGHT_KEY))
-rays = len(make_scan_pattern(obs["height_scan_px"], obs["height_scan_py"]))
-critic_rays = len(make_scan_pattern(obs["critic_scan_px"], obs["height_scan_py"]))
 ck = torch.load(args.checkpoint, map_location="cpu", weights_only=False)
 assert SCAN_OFFSET_KEY not in ck.get("infos", {}), "saved with an offset already"
 actor, critic = ck["actor_state_dict"], ck["critic_state_dict"]
-policy_dim = actor["obs_normalizer._mean"].shape[1]
-# actor: the policy group, its scan last; critic: policy group, then [base_lin_vel_b (3), critic scan], then contact
-spans = {
-    "actor": [(policy_dim - rays, policy_dim)],
-    "critic": [(policy_dim - rays, policy_dim), (policy_dim + 3, policy_dim + 3 + critic_rays)],
-}
+spans = scan_spans(obs, actor["obs_normalizer._mean"].shape[1])
 report = {}
 for name, state in (("actor", actor), ("critic", critic)):
     for lo, hi in spans[name]:

@@ -13,10 +13,7 @@ import json
 from pathlib import Path
 
 import torch
-
-from newton_stairs.kernels.height_scan import make_scan_pattern
-
-SCALE = 5.0  # the height scan's observation scale (env.stairs_env.policy_terms, the critic layout)
+from scan_dims import SCALE, scan_spans  # this folder's module (the script's folder is on sys.path)
 
 parser = argparse.ArgumentParser()
 parser.add_argument("checkpoint", type=Path)
@@ -26,16 +23,9 @@ args = parser.parse_args()
 
 cfg = json.loads((args.checkpoint.parent / "config.json").read_text())
 obs = cfg["env"]["obs"]
-rays = len(make_scan_pattern(obs["height_scan_px"], obs["height_scan_py"]))
-critic_rays = len(make_scan_pattern(obs["critic_scan_px"], obs["height_scan_py"]))
 ck = torch.load(args.checkpoint, map_location="cpu", weights_only=False)
 actor, critic = ck["actor_state_dict"], ck["critic_state_dict"]
-policy_dim = actor["obs_normalizer._mean"].shape[1]
-# actor: the policy group, its scan last; critic: policy group, then [base_lin_vel_b (3), critic scan], then contact
-spans = {
-    "actor": [(policy_dim - rays, policy_dim)],
-    "critic": [(policy_dim - rays, policy_dim), (policy_dim + 3, policy_dim + 3 + critic_rays)],
-}
+spans = scan_spans(obs, actor["obs_normalizer._mean"].shape[1])
 floor = args.floor * SCALE
 report = {}
 for name, state in (("actor", actor), ("critic", critic)):
