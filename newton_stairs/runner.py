@@ -231,12 +231,10 @@ def _with_teacher_command_frame(cfg: TrainCfg, env_cfg: EnvCfg) -> EnvCfg:
     return env_cfg if frame is None else dataclasses.replace(env_cfg, teacher_command_frame=frame)
 
 
-def _with_checkpoint_scan_offset(env_cfg: EnvCfg, checkpoint: Path, progress) -> EnvCfg:
-    """``env_cfg`` with the height-scan offset the checkpoint's policy read (its infos; 0 when it predates the
+def _with_checkpoint_scan_offset(env_cfg: EnvCfg, checkpoint: Path, infos: dict | None, progress) -> EnvCfg:
+    """``env_cfg`` with the height-scan offset the checkpoint's policy read (its ``infos``; 0 when it predates the
     offset): the readings are part of what the policy learned, so a resume keeps them whatever the config asks."""
-    import torch
-
-    infos = torch.load(checkpoint, map_location="cpu", weights_only=False).get("infos") or {}
+    infos = infos or {}
     offset = float(infos.get(SCAN_OFFSET_KEY, 0.0))
     asked = env_cfg.obs.height_scan_offset
     if asked != offset:
@@ -277,8 +275,9 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         env_cfg = dataclasses.replace(env_cfg, seed=env_cfg.seed + 1000 * dist.rank)
     torch.manual_seed(cfg.seed + (0 if dist is None else 1000 * dist.rank))
     resume = latest_checkpoint(run_dir)
+    saved = None if resume is None else torch.load(resume, map_location="cpu", weights_only=False)
     if resume is not None:
-        env_cfg = _with_checkpoint_scan_offset(env_cfg, resume, progress)
+        env_cfg = _with_checkpoint_scan_offset(env_cfg, resume, saved.get("infos"), progress)
     env = StairsEnv(env_cfg, device)
     try:
         runner = make_runner(cfg, env, run_dir, device)
@@ -287,9 +286,10 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         raise ConfigError("teacher_checkpoint", str(err)) from err
     if resume is not None:
         load_cfg = None
-        if OPTIMIZER_KEY not in torch.load(resume, map_location="cpu", weights_only=False):
+        if OPTIMIZER_KEY not in saved:
             load_cfg = {"actor": True, "critic": True, "iteration": True, "rnd": True}
             progress(f"{resume} holds no optimizer state (a slimmed checkpoint): Adam restarts from zero moments")
+        del saved  # rsl-rl's load reads the file itself (onto the device)
         infos = runner.load(str(resume), load_cfg=load_cfg, map_location=device)
         # a checkpoint stores the index of its last finished iteration: continue with the next one
         runner.current_learning_iteration += 1
