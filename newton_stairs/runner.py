@@ -514,7 +514,8 @@ def export_policy(run_dir: Path, checkpoint: Path | None = None, out: Path | Non
     cfg = dataclasses.replace(cfg, num_envs=1, device="cpu", run_dir=Path(run_dir))
     env = StairsEnv(dataclasses.replace(env_cfg, num_envs=1), "cpu")
     runner = make_runner(cfg, env, None, "cpu")
-    runner.load(str(checkpoint), map_location="cpu")
+    # the actor alone: a slimmed checkpoint (tools/slim_checkpoint.py) has no optimizer state to load
+    runner.load(str(checkpoint), load_cfg={"actor": True}, map_location="cpu")
     out = Path(out) if out is not None else Path(run_dir) / "exported"
     runner.export_policy_to_jit(str(out), "policy.pt")
     runner.export_policy_to_onnx(str(out), "policy.onnx")

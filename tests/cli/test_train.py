@@ -146,6 +146,16 @@ def test_slimmed_checkpoint_keeps_the_weights_and_resumes(tmp_path, teacher_run,
     for key in ("actor_state_dict", "critic_state_dict"):
         assert slim[key].keys() == full[key].keys()
         assert all(torch.equal(slim[key][k], full[key][k]) for k in full[key])
+    # a slimmed checkpoint exports (tools/ship_policy.py ships committed ones) to the same actor as the full one
+    from newton_stairs.runner import export_policy
+
+    torch.save(full, tmp_path / "full_1.pt")
+    obs = torch.randn(3, full["actor_state_dict"]["obs_normalizer._mean"].shape[1])
+    slim_actor, full_actor = (
+        torch.jit.load(str(export_policy(run, path, out=tmp_path / path.stem)[0]))
+        for path in (run / "model_1.pt", tmp_path / "full_1.pt")
+    )
+    assert torch.equal(slim_actor(obs), full_actor(obs))
     capsys.readouterr()
     assert main(["train", "--algo", "teacher", "--run-dir", str(run), *SMALL, "--max-iterations", "3"]) == 0
     out = capsys.readouterr().out
