@@ -112,11 +112,13 @@ def test_demo_default_policy_on_two_worlds(tmp_path, capsys):
 
 @pytest.mark.parametrize("name", ["biped-px0.75", "biped-px0"])
 def test_shipped_bipeds_read_the_height_scan_they_were_trained_with(name):
-    """The shipped bipeds learned on scans without an offset (their config.json predates the field): loading one
-    rebuilds its env with offset 0, not the default standing-height offset of new runs."""
+    """The shipped bipeds trained from scratch with the default offset, the biped's standing base height (their
+    config.json holds it as resolved on a resume): loading one rebuilds its env with that offset."""
+    from newton_stairs.authoring.robots import BipedParams
     from newton_stairs.evaluation import checkpoint_spec
 
-    assert checkpoint_spec(REPO_ROOT / "policies" / name / "policy.pt").task_cfg.obs.height_scan_offset == 0.0
+    offset = checkpoint_spec(REPO_ROOT / "policies" / name / "policy.pt").task_cfg.obs.height_scan_offset
+    assert offset == pytest.approx(BipedParams().standing_base_height, abs=1e-5)
 
 
 def test_play_records_a_shipped_policy_as_usd(tmp_path, capsys):
