@@ -275,8 +275,8 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         env_cfg = dataclasses.replace(env_cfg, seed=env_cfg.seed + 1000 * dist.rank)
     torch.manual_seed(cfg.seed + (0 if dist is None else 1000 * dist.rank))
     resume = latest_checkpoint(run_dir)
-    saved = None if resume is None else torch.load(resume, map_location="cpu", weights_only=False)
     if resume is not None:
+        saved = torch.load(resume, map_location="cpu", weights_only=False)
         env_cfg = _with_checkpoint_scan_offset(env_cfg, resume, saved.get("infos"), progress)
     env = StairsEnv(env_cfg, device)
     try:
