@@ -584,6 +584,11 @@ class AlgoCfg:
     ``init_noise_std``; None: the same. Set when a run starts, and once when it resumes a checkpoint that was
     trained without it (a continuation). Wheel noise of std 1 (10 rad/s) climbs 5 cm risers for the BC students
     by itself, so their mean action never learns to (results/cpu_pilot_2026-12-17f_teacher_legs/)."""
+    wheel_max_noise_std: float | None = None
+    """Upper bound of the wheel actions' std (wheeled student: actions 6-7): the std parameter is lowered to it when
+    a run starts or resumes and after every optimiser step (``runner.cap_action_std``); None: unbounded. Started at
+    0.2, the GPU students' wheel std grew back to 0.72-0.80 in 1500 iterations, and the BC students' mean action
+    stood at the first riser again (results/campaign_2026-12-20_h200/)."""
     num_steps_per_env: int = 24
     num_learning_epochs: int = 5
     num_mini_batches: int = 4
@@ -617,6 +622,8 @@ class AlgoCfg:
         check(self.learning_rate > 0, "algo_cfg.learning_rate", f"must be > 0, got {self.learning_rate}")
         wheel_std = self.wheel_init_noise_std
         check(wheel_std is None or wheel_std > 0, "algo_cfg.wheel_init_noise_std", f"must be > 0, got {wheel_std}")
+        cap = self.wheel_max_noise_std
+        check(cap is None or cap > 0, "algo_cfg.wheel_max_noise_std", f"must be > 0, got {cap}")
         check(self.lambda_ppo >= 0, "algo_cfg.lambda_ppo", f"must be >= 0, got {self.lambda_ppo}")
         check(self.lambda_bc >= 0, "algo_cfg.lambda_bc", f"must be >= 0, got {self.lambda_bc}")
         check(self.symmetry_coef >= 0, "algo_cfg.symmetry_coef", f"must be >= 0, got {self.symmetry_coef}")

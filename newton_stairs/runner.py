@@ -305,6 +305,10 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         set_action_std(runner.alg.actor, slice(env.leg_count, env.num_actions), wheel_std)
         runner.wheel_init_noise_std = wheel_std
         progress(f"wheel actions' std set to {wheel_std:g} (algo_cfg.wheel_init_noise_std)")
+    cap = cfg.algo_cfg.wheel_max_noise_std
+    if cap is not None and env.num_actions > env.leg_count:
+        cap_action_std(runner.alg.actor, slice(env.leg_count, env.num_actions), cap, runner.alg.optimizer)
+        progress(f"wheel actions' std held at or below {cap:g} (algo_cfg.wheel_max_noise_std)")
     if lead:  # rank 0's env config (its seed offset is 0)
         (run_dir / "config.json").write_text(json.dumps(_jsonable({"train": cfg, "env": env_cfg}), indent=2) + "\n")
     remaining = cfg.max_iterations - runner.current_learning_iteration
@@ -334,6 +338,28 @@ def set_action_std(actor, actions: slice, std: float) -> None:
             distribution.std_param[actions] = std
         else:
             distribution.log_std_param[actions] = math.log(std)
+
+
+def cap_action_std(actor, actions: slice, cap: float, optimizer) -> None:
+    """Bounds the std of some actions of an rsl-rl actor's Gaussian (either parameterisation) from above by ``cap``:
+    lowers the parameter to the bound now where it is above (a resume of a run trained without it) and again after
+    every step of ``optimizer`` (torch's step post-hook), so the policy acts with at most ``cap``, its checkpoints
+    hold what it acted with, and the optimiser can still lower it."""
+    import math
+
+    import torch
+
+    distribution = actor.distribution
+    scalar = distribution.std_type == "scalar"
+    param = distribution.std_param if scalar else distribution.log_std_param
+    bound = cap if scalar else math.log(cap)
+
+    def lower(*_):
+        with torch.no_grad():
+            param[actions] = torch.clamp(param[actions], max=bound)
+
+    lower()
+    optimizer.register_step_post_hook(lower)
 
 
 WHEEL_STD_KEY = "wheel_init_noise_std"

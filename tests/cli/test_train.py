@@ -229,10 +229,66 @@ def test_wheel_init_noise_std_is_set_once_per_run(teacher_run, tmp_path, capsys)
     torch.testing.assert_close(_std(teacher / "model_0.pt"), torch.ones(6), atol=0.05, rtol=0)
 
 
+@pytest.mark.parametrize("std_type", ["scalar", "log"])
+def test_cap_action_std_bounds_only_the_chosen_actions(std_type):
+    """cap_action_std: the chosen actions' std parameter is lowered to the cap at once (the legs' kept) and again
+    after every optimiser step that raises it, a step that lowers it below the cap is kept, and the std the
+    Gaussian acts with follows."""
+    import math
+    from types import SimpleNamespace
+
+    from rsl_rl.modules.distribution import GaussianDistribution
+
+    from newton_stairs.runner import cap_action_std
+
+    dist = GaussianDistribution(8, init_std=1.0, std_type=std_type)
+    param = dist.std_param if std_type == "scalar" else dist.log_std_param
+    as_param = (lambda s: s) if std_type == "scalar" else math.log
+    optimizer = torch.optim.SGD([param], lr=1.0)
+
+    def acting_std():
+        dist.update(torch.zeros(3, 8))
+        return dist.std[0].detach()
+
+    cap_action_std(SimpleNamespace(distribution=dist), slice(6, 8), 0.3, optimizer)
+    torch.testing.assert_close(acting_std(), torch.tensor([1.0] * 6 + [0.3] * 2))
+    # one SGD step: every parameter up by 0.5, but wheel 7 down by 0.2 (in the parameter's space)
+    param.grad = torch.tensor([-0.5] * 7 + [0.2])
+    optimizer.step()
+    up = (lambda s: s + 0.5) if std_type == "scalar" else (lambda s: math.exp(math.log(s) + 0.5))
+    down = 0.3 - 0.2 if std_type == "scalar" else math.exp(math.log(0.3) - 0.2)
+    torch.testing.assert_close(acting_std(), torch.tensor([up(1.0)] * 6 + [0.3, down]))
+    torch.testing.assert_close(param[6].detach(), torch.tensor(as_param(0.3)))
+
+
+def test_wheel_max_noise_std_bounds_the_wheel_std_on_start_and_resume(tmp_path, capsys):
+    """--algo-cfg.wheel-max-noise-std 0.3: a new run's wheel std starts at the bound (the legs' at 1), a resume of a
+    checkpoint whose wheel std grew past it acts with the bound again, and the teacher (no wheels) is unchanged."""
+    flag = ["--algo-cfg.wheel-max-noise-std", "0.3"]
+    run = tmp_path / "ppo"
+    assert main(["train", "--algo", "ppo", "--run-dir", str(run), *SMALL, *flag, "--max-iterations", "1"]) == 0
+    assert "wheel actions' std held at or below 0.3" in capsys.readouterr().out
+    std = _std(run / "model_0.pt")
+    assert (std[6:] <= 0.3).all() and (std[6:] > 0.25).all()  # after the updates of one iteration
+    torch.testing.assert_close(std[:6], torch.ones(6), atol=0.05, rtol=0)
+    saved = torch.load(run / "model_0.pt", weights_only=False)
+    saved["actor_state_dict"]["distribution.std_param"][6:] = 0.8  # as if trained further without the bound
+    torch.save(saved, run / "model_0.pt")
+    assert main(["train", "--algo", "ppo", "--run-dir", str(run), *SMALL, *flag, "--max-iterations", "2"]) == 0
+    assert "wheel actions' std held at or below 0.3" in capsys.readouterr().out
+    assert (_std(run / "model_1.pt")[6:] <= 0.3).all()
+
+    teacher = tmp_path / "teacher"
+    assert main(["train", "--algo", "teacher", "--run-dir", str(teacher), *SMALL, *flag, "--max-iterations", "1"]) == 0
+    assert "held at or below" not in capsys.readouterr().out
+    torch.testing.assert_close(_std(teacher / "model_0.pt"), torch.ones(6), atol=0.05, rtol=0)
+
+
 @pytest.mark.parametrize(
     "argv, message",
     [
         (["train", "--num-envs", "0"], "error: --num-envs must be > 0, got 0"),
+        (["train", "--algo-cfg.wheel-max-noise-std", "0"], "error: --algo-cfg.wheel-max-noise-std must be > 0"),
         (["train", "--algo", "ppo-bc"], "error: --teacher-checkpoint is required by --algo ppo-bc"),
         (
             ["train", "--algo", "ppo-bc", "--teacher-checkpoint", "/nonexistent.pt"],

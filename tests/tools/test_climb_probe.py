@@ -21,7 +21,7 @@ def test_probe_runs_a_shipped_policy_and_writes_the_latches(load_tool, tmp_path,
     assert report["worlds"] == 2 and report["control_steps"] == 3 and report["riser_height"] == 0.05
     assert report["top_height"] == pytest.approx(5 * 0.05) and report["stair_half_width"] == pytest.approx(0.75)
     assert report["wall_height"] == pytest.approx(0.5)  # the task's side walls
-    assert report["heading_stiffness"] == 0.0  # the run's: trained without the heading hold
+    assert report["heading_stiffness"] == 0.5  # the run's: trained with the heading hold k = 0.5
     # three steps from the spawn, 1.5 m before the first riser: nobody is on the landing yet
     assert report["latched"] == []
     # how far each base got in those three steps: near the spawn (x = 0), nobody ended early
