@@ -37,6 +37,7 @@ from newton_stairs.config import (
     check,
     check_length,
 )
+from newton_stairs.demo import DEFAULT_POLICY
 from newton_stairs.evaluation import EvalCfg
 
 app = SubcommandApp()
@@ -48,7 +49,7 @@ assets_app.command(author_app, name="author", help="Author USD robots and stairs
 
 @app.command(name="demo")
 def demo(
-    policy: str = "wheeled-teacher",
+    policy: str = DEFAULT_POLICY,
     riser_heights: tuple[float, ...] | None = None,
     episodes: int = 8,
     episode_length_s: float = 20.0,

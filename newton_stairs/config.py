@@ -588,7 +588,8 @@ class AlgoCfg:
     """Upper bound of the wheel actions' std (wheeled student: actions 6-7): the std parameter is lowered to it when
     a run starts or resumes and after every optimiser step (``runner.cap_action_std``); None: unbounded. Started at
     0.2, the GPU students' wheel std grew back to 0.72-0.80 in 1500 iterations, and the BC students' mean action
-    stood at the first riser again (results/campaign_2026-12-20_h200/)."""
+    stood at the first riser again (results/campaign_2026-12-20_h200/); held at 0.25 for 201 CPU iterations, it
+    stood there still (results/cpu_pilot_2026-12-20_wheel_cap/)."""
     num_steps_per_env: int = 24
     num_learning_epochs: int = 5
     num_mini_batches: int = 4

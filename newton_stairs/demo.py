@@ -21,8 +21,9 @@ from newton_stairs.config import REPO_ROOT, RobotCfg, SimCfg, check
 
 POLICIES = REPO_ROOT / "policies"
 """Shipped policies: one folder each with policy.pt (TorchScript), config.json (its run's) and card.md."""
-DEFAULT_POLICY = "wheeled-teacher"
-"""The demo's policy: the leg-only teacher (policies/README.md lists the others, ``--policy`` runs them)."""
+DEFAULT_POLICY = "wheeled-ppo"
+"""The demo's policy: the 8-DoF PPO student, the shipped policy that climbs 15 cm (policies/README.md lists the
+others, ``--policy`` runs them)."""
 
 UPRIGHT_TILT = 0.6
 """A base pitch above this [rad] (~34 deg) counts as fallen."""

@@ -92,7 +92,7 @@ def test_every_shipped_policy_has_its_files():
     from newton_stairs.demo import shipped_policies
 
     names = shipped_policies()
-    assert "wheeled-teacher" in names and "wheeled-gated-ppo-bc" in names  # the demo's default, the method
+    assert "wheeled-ppo" in names and "wheeled-gated-ppo-bc" in names  # the demo's default, the method
     for name in names:
         folder = REPO_ROOT / "policies" / name
         assert (folder / "card.md").is_file() and (folder / "policy.pt").stat().st_size < 5_000_000
@@ -104,9 +104,9 @@ def test_demo_default_policy_on_two_worlds(tmp_path, capsys):
     argv = ["demo", "--riser-heights", "0.05", "0.10", "--episodes", "1", "--episode-length-s", "0.5"]
     assert main([*argv, "--out", str(out), "--no-usd"]) == 0
     printed = capsys.readouterr().out
-    assert "| wheeled-teacher |" in printed
+    assert "| wheeled-ppo |" in printed
     result = json.loads((out / "eval.json").read_text())["results"][0]
-    assert result["method"] == "teacher" and result["settings"]["num_envs"] == 2
+    assert result["method"] == "ppo" and result["settings"]["num_envs"] == 2
     assert not (out / "episode.usda").exists() and (out / "gates.png").is_file()
 
 

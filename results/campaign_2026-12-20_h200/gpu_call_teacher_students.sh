@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The next contact-guided work call (prepared 12-20, not run yet): the teacher continued from the committed
+# 2000-iteration checkpoint (results/campaign_2026-12-17e_h100/checkpoints/teacher/model_2000.pt, 77.5 / 36.0 / 2.0 %
+# at 5 / 10 / 15 cm) to TEACHER_ITERS (4000), alone on the GPU, then the three students from scratch on it, all at
+# once, in the teacher's training variant, the wheel std started at 0.2 (as in the 12-20 students; WHEEL_CAP, unset
+# by default, holds it at or below that: --algo-cfg.wheel-max-noise-std, which did not give the BC students' mean
+# action a climb in ../cpu_pilot_2026-12-20_wheel_cap/). Bounded by GPU_CAMPAIGN_SECONDS; a later call with the same command
+# resumes the stage it was in (the teacher, then the students up to STUDENT_ITERS) on the machine's runs/.
+# ROOT keeps it apart from the 12-20 students' folder. Slim the tree to the teacher's checkpoint:
+#   bash tools/gpu_slim_tree.sh out results/campaign_2026-12-17e_h100/checkpoints/teacher && bash tools/gpu_bundle_recut.sh
+NEWTON_STAIRS_COMMIT=${NEWTON_STAIRS_COMMIT:?} GPU_CAMPAIGN_SECONDS=${GPU_CAMPAIGN_SECONDS:-540} SAVE_INTERVAL=50 \
+  ROOT=runs/gpu/contact-guided-t${TEACHER_ITERS:-4000} CG_JOBS=3 \
+  SEED_TEACHER=results/campaign_2026-12-17e_h100/checkpoints/teacher/model_2000.pt \
+  CG_EXTRA="--command-frame base --heading-stiffness 0.5 --train-num-steps 1 2 5 --train-num-steps-per-world --algo-cfg.wheel-init-noise-std 0.2${WHEEL_CAP:+ --algo-cfg.wheel-max-noise-std $WHEEL_CAP}" \
+  bash tools/gpu_campaign.sh contact-guided ${TEACHER_ITERS:-4000} ${STUDENT_ITERS:-1500}
+tail -30 "$OUT/contact-guided.log"
+ls -la "$OUT"
