@@ -300,14 +300,15 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         else:
             progress(f"continuing its curricula: {env.restore_curricula(curricula)}")
         runner.wheel_init_noise_std = (infos or {}).get(WHEEL_STD_KEY)
+    wheels = slice(env.leg_count, env.num_actions) if env.num_actions > env.leg_count else None
     wheel_std = cfg.algo_cfg.wheel_init_noise_std
-    if wheel_std is not None and env.num_actions > env.leg_count and runner.wheel_init_noise_std is None:
-        set_action_std(runner.alg.actor, slice(env.leg_count, env.num_actions), wheel_std)
+    if wheel_std is not None and wheels is not None and runner.wheel_init_noise_std is None:
+        set_action_std(runner.alg.actor, wheels, wheel_std)
         runner.wheel_init_noise_std = wheel_std
         progress(f"wheel actions' std set to {wheel_std:g} (algo_cfg.wheel_init_noise_std)")
     cap = cfg.algo_cfg.wheel_max_noise_std
-    if cap is not None and env.num_actions > env.leg_count:
-        cap_action_std(runner.alg.actor, slice(env.leg_count, env.num_actions), cap, runner.alg.optimizer)
+    if cap is not None and wheels is not None:
+        cap_action_std(runner.alg.actor, wheels, cap, runner.alg.optimizer)
         progress(f"wheel actions' std held at or below {cap:g} (algo_cfg.wheel_max_noise_std)")
     if lead:  # rank 0's env config (its seed offset is 0)
         (run_dir / "config.json").write_text(json.dumps(_jsonable({"train": cfg, "env": env_cfg}), indent=2) + "\n")
@@ -326,18 +327,22 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
     return run_dir
 
 
-def set_action_std(actor, actions: slice, std: float) -> None:
-    """Sets the std of some actions of an rsl-rl actor's Gaussian (either parameterisation) in place."""
+def _std_parameter(distribution):
+    """An rsl-rl Gaussian's std parameter (either parameterisation) and the map of a std into its space."""
     import math
 
+    if distribution.std_type == "scalar":
+        return distribution.std_param, lambda std: std
+    return distribution.log_std_param, math.log
+
+
+def set_action_std(actor, actions: slice, std: float) -> None:
+    """Sets the std of some actions of an rsl-rl actor's Gaussian (either parameterisation) in place."""
     import torch
 
-    distribution = actor.distribution
+    param, to_param = _std_parameter(actor.distribution)
     with torch.no_grad():
-        if distribution.std_type == "scalar":
-            distribution.std_param[actions] = std
-        else:
-            distribution.log_std_param[actions] = math.log(std)
+        param[actions] = to_param(std)
 
 
 def cap_action_std(actor, actions: slice, cap: float, optimizer) -> None:
@@ -345,14 +350,10 @@ def cap_action_std(actor, actions: slice, cap: float, optimizer) -> None:
     lowers the parameter to the bound now where it is above (a resume of a run trained without it) and again after
     every step of ``optimizer`` (torch's step post-hook), so the policy acts with at most ``cap``, its checkpoints
     hold what it acted with, and the optimiser can still lower it."""
-    import math
-
     import torch
 
-    distribution = actor.distribution
-    scalar = distribution.std_type == "scalar"
-    param = distribution.std_param if scalar else distribution.log_std_param
-    bound = cap if scalar else math.log(cap)
+    param, to_param = _std_parameter(actor.distribution)
+    bound = to_param(cap)
 
     def lower(*_):
         with torch.no_grad():
