@@ -6,12 +6,23 @@
 # by default, holds it at or below that: --algo-cfg.wheel-max-noise-std, which did not give the BC students' mean
 # action a climb in ../cpu_pilot_2026-12-20_wheel_cap/). Bounded by GPU_CAMPAIGN_SECONDS; a later call with the same command
 # resumes the stage it was in (the teacher, then the students up to STUDENT_ITERS) on the machine's runs/.
-# ROOT keeps it apart from the 12-20 students' folder. Slim the tree to the teacher's checkpoint:
+# ROOT keeps it apart from the 12-20 students' folder. SEED_TEACHER names another committed teacher checkpoint
+# (e.g. one a teacher-only session returned, with TEACHER_ITERS at its iteration: the students then start at once).
+# EVAL_TEACHER=1 (for the call that ends a session) also evaluates the newest teacher checkpoint on the GPU, 1000
+# episodes per height, into $OUT/eval_teacher (keep GPU_CAMPAIGN_SECONDS about 90 s under the call's limit then).
+# Slim the tree to the teacher's checkpoint:
 #   bash tools/gpu_slim_tree.sh out results/campaign_2026-12-17e_h100/checkpoints/teacher && bash tools/gpu_bundle_recut.sh
 NEWTON_STAIRS_COMMIT=${NEWTON_STAIRS_COMMIT:?} GPU_CAMPAIGN_SECONDS=${GPU_CAMPAIGN_SECONDS:-540} SAVE_INTERVAL=50 \
   ROOT=runs/gpu/contact-guided-t${TEACHER_ITERS:-4000} CG_JOBS=3 \
-  SEED_TEACHER=results/campaign_2026-12-17e_h100/checkpoints/teacher/model_2000.pt \
+  SEED_TEACHER=${SEED_TEACHER:-results/campaign_2026-12-17e_h100/checkpoints/teacher/model_2000.pt} \
   CG_EXTRA="--command-frame base --heading-stiffness 0.5 --train-num-steps 1 2 5 --train-num-steps-per-world --algo-cfg.wheel-init-noise-std 0.2${WHEEL_CAP:+ --algo-cfg.wheel-max-noise-std $WHEEL_CAP}" \
   bash tools/gpu_campaign.sh contact-guided ${TEACHER_ITERS:-4000} ${STUDENT_ITERS:-1500}
 tail -30 "$OUT/contact-guided.log"
+if [ "${EVAL_TEACHER:-0}" = 1 ]; then
+  ckpt=$(ls runs/gpu/contact-guided-t${TEACHER_ITERS:-4000}/teacher/model_*.pt | sort -V | tail -1)
+  echo "=== eval $ckpt ($(date -u +%H:%M:%S))"
+  timeout 90 python -m newton_stairs eval --device "${DEVICE:-cuda:0}" --episodes "${EVAL_EPISODES:-1000}" --riser-heights 0.05 0.1 0.15 \
+    --checkpoint "$ckpt" --out "$OUT/eval_teacher" 2>&1 | grep -v "^Module" | tail -15
+  echo "=== eval exit ${PIPESTATUS[0]} ($(date -u +%H:%M:%S))"
+fi
 ls -la "$OUT"
