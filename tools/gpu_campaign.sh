@@ -13,9 +13,9 @@
 #   bash tools/gpu_campaign.sh multi-gpu [ITERS]          # 1/2/4/8-GPU runs + tools/scaling_report.py
 #
 # GPU_CAMPAIGN_SECONDS (default 560) bounds the whole call; SEED_TEACHER (contact-guided) continues a
-# committed teacher checkpoint, SEED_BIPEDS (prior-knowledge) committed biped checkpoints; ROOT moves its
-# pipeline folder (runs/gpu/contact-guided); DEVICE and NUM_ENVS (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS /
-# LEVERS and BENCH_EXTRA allow a CPU smoke run;
+# committed teacher checkpoint, SEED_STUDENTS students a call returned, SEED_BIPEDS (prior-knowledge)
+# committed biped checkpoints; ROOT moves its pipeline folder (runs/gpu/contact-guided); DEVICE and NUM_ENVS
+# (cuda:0, 4096), BENCH_WORLDS / LEVER_WORLDS / LEVERS and BENCH_EXTRA allow a CPU smoke run;
 # CAMPAIGN_EXTRA adds flags to the reproduce commands (e.g. "--algo-cfg.matmul-precision high"), CG_EXTRA and
 # PK_EXTRA to the contact-guided or the prior-knowledge one only (e.g. a biped entropy coefficient); SEEDS
 # (default 0) are the contact-guided student seeds, JOBS (default 1) the training runs each pipeline keeps
@@ -75,6 +75,15 @@ contact_guided() {  # TEACHER_ITERS STUDENT_ITERS [EPISODES]
   if [ -n "${SEED_TEACHER:-}" ] && ! ls "$cg_root"/teacher/model_*.pt > /dev/null 2>&1; then
     mkdir -p "$cg_root/teacher" && cp "$SEED_TEACHER" "$cg_root/teacher/$(basename "$SEED_TEACHER" | sed 's/^teacher_//')"
   fi
+  # SEED_STUDENTS="ppo/seed0=<checkpoint> gated-ppo-bc/seed0=<checkpoint>" continues students a call returned
+  # (full checkpoints: Adam kept): each student folder without a checkpoint starts from a copy of its own
+  local seed
+  for seed in ${SEED_STUDENTS:-}; do
+    if ! ls "$cg_root/${seed%%=*}"/model_*.pt > /dev/null 2>&1; then
+      mkdir -p "$cg_root/${seed%%=*}" && cp "${seed#*=}" "$cg_root/${seed%%=*}/" \
+        && echo "seeded $cg_root/${seed%%=*} with ${seed#*=}" >> "$log"
+    fi
+  done
   run python -m newton_stairs reproduce contact-guided --root "$cg_root" --seeds "${seeds[@]}" \
     --num-envs "${NUM_ENVS:-4096}" --teacher-iterations "$1" --iterations "$2" --episodes "${3:-1000}" \
     --device "${DEVICE:-cuda:0}" --save-interval "${SAVE_INTERVAL:-100}" --jobs "${CG_JOBS:-${JOBS:-1}}" \
