@@ -13,6 +13,8 @@
 # CG_JOBS (default 3) is the pipeline's --jobs: with 3, the PPO student, which needs no teacher, trains beside the
 # teacher from the start (as in 12-20b, where the teacher ran at 156 k env-steps/s beside it); CG_JOBS=1 keeps the
 # teacher alone until it is final (alone it is not timed yet; beside the PPO student it took 0.63 s per iteration).
+# 12-20c ran the students on the 2750-iteration teacher with it (TEACHER_ITERS=2750 STUDENT_ITERS=1000
+# SKIP_CHECKPOINTS=teacher/, ../campaign_2026-12-20c_h200/); SEED_STUDENTS (tools/gpu_campaign.sh) continues them.
 # The next teacher session: SEED_TEACHER=results/campaign_2026-12-20b_h200/checkpoints/teacher/model_2750.pt
 # TEACHER_ITERS=6000 CG_JOBS=1, EVAL_TEACHER=1 on its last call. Slim the tree to the checkpoint folder SEED_TEACHER
 # names, and this script:

@@ -70,3 +70,38 @@ def test_seed_bipeds_lays_out_each_run_folder_once(tmp_path):
     assert (runs / "px0" / "model_2525.pt").read_text() == "resumed"  # not copied over again
     assert len([line for line in calls.read_text().splitlines() if "reproduce prior-knowledge" in line]) == 2
     assert "seeded runs/gpu/prior-knowledge/px0 with" in (tmp_path / "out" / "prior-knowledge.log").read_text()
+
+
+def test_seed_students_lays_out_each_student_folder_once(tmp_path):
+    """SEED_STUDENTS="ppo/seed0=A gated-ppo-bc/seed0=B" (with SEED_TEACHER and ROOT): each student folder of the
+    contact-guided pipeline without a checkpoint gets a copy of its own, the teacher folder the teacher's; a
+    folder that already holds one (a later call resuming the campaign) keeps it."""
+    calls, env = _stand_in(tmp_path)
+    seeds = tmp_path / "committed"
+    seeds.mkdir()
+    for name, text in (("model_2750.pt", "teacher"), ("model_999.pt", "ppo"), ("model_998.pt", "gated")):
+        (seeds / name).write_text(text)
+    env |= {
+        "ROOT": "runs/gpu/cg",
+        "SEED_TEACHER": str(seeds / "model_2750.pt"),
+        "SEED_STUDENTS": f"ppo/seed0={seeds / 'model_999.pt'} gated-ppo-bc/seed0={seeds / 'model_998.pt'}",
+    }
+    root = tmp_path / "runs" / "gpu" / "cg"
+
+    def call():
+        script = str(REPO_ROOT / "tools" / "gpu_campaign.sh")
+        return subprocess.run(["bash", script, "contact-guided", "2750", "1500"], cwd=tmp_path, env=env, check=False)
+
+    assert call().returncode == 0
+    assert (root / "teacher" / "model_2750.pt").read_text() == "teacher"
+    assert (root / "ppo" / "seed0" / "model_999.pt").read_text() == "ppo"
+    assert (root / "gated-ppo-bc" / "seed0" / "model_998.pt").read_text() == "gated"
+    assert not (root / "ppo-bc").exists()  # not seeded: the pipeline trains it from scratch
+    (root / "ppo" / "seed0" / "model_999.pt").unlink()
+    (root / "ppo" / "seed0" / "model_1200.pt").write_text("resumed")
+    assert call().returncode == 0
+    assert sorted(p.name for p in (root / "ppo" / "seed0").iterdir()) == ["model_1200.pt"]  # not copied over again
+    line = [line for line in calls.read_text().splitlines() if "reproduce contact-guided" in line][-1]
+    assert "--root runs/gpu/cg" in line and "--teacher-iterations 2750 --iterations 1500" in line
+    log = (tmp_path / "out" / "contact-guided.log").read_text()
+    assert "seeded runs/gpu/cg/ppo/seed0 with" in log and "seeded runs/gpu/cg/gated-ppo-bc/seed0 with" in log
