@@ -75,8 +75,9 @@ contact_guided() {  # TEACHER_ITERS STUDENT_ITERS [EPISODES]
   if [ -n "${SEED_TEACHER:-}" ] && ! ls "$cg_root"/teacher/model_*.pt > /dev/null 2>&1; then
     mkdir -p "$cg_root/teacher" && cp "$SEED_TEACHER" "$cg_root/teacher/$(basename "$SEED_TEACHER" | sed 's/^teacher_//')"
   fi
-  # SEED_STUDENTS="ppo/seed0=<checkpoint> gated-ppo-bc/seed0=<checkpoint>" continues students a call returned
-  # (full checkpoints: Adam kept): each student folder without a checkpoint starts from a copy of its own
+  # SEED_STUDENTS="ppo/seed0=<checkpoint> gated-ppo-bc/seed0=<checkpoint>" continues students from checkpoints a
+  # call returned (a full one keeps Adam's state, a slimmed one restarts it): each student folder without a
+  # checkpoint starts from a copy of its own
   local seed
   for seed in ${SEED_STUDENTS:-}; do
     if ! ls "$cg_root/${seed%%=*}"/model_*.pt > /dev/null 2>&1; then
