@@ -782,6 +782,8 @@ def evaluate_policies(
             "episode_length_s": env_cfg.episode_length_s,
             "control_dt": env.dt,
             "lin_vel_x_range": list(env_cfg.commands.lin_vel_x_range),
+            "command_frame": env_cfg.commands.frame,
+            "heading_stiffness": env_cfg.commands.heading_stiffness,
             "num_steps": env_cfg.terrain.num_steps,
             "tread_depth": cfg.tread_depth,
             "seed": cfg.seed,
@@ -1199,11 +1201,15 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
     walls = "" if "wall_height" not in s else f", side walls {s['wall_height']} m above the landing (0: none)"
     # reports written before the setting existed had a 2 m landing that ended in a drop
     walls += f", a {s.get('top_length', '2.0')} m top landing"
+    # reports written before these settings existed do not say them
+    frame = f" ({s['command_frame']} frame)" if "command_frame" in s else ""
+    if "heading_stiffness" in s:
+        frame += f", heading hold k = {s['heading_stiffness']} 1/s (0: off)"
     lines = [
         "# Stair evaluation",
         "",
         f"{s.get('episodes_per_height')} episodes per height and policy, {s.get('episode_length_s')} s each, "
-        f"forward command {s.get('lin_vel_x_range')} m/s, {s.get('num_steps')} riser(s) with "
+        f"forward command {s.get('lin_vel_x_range')} m/s{frame}, {s.get('num_steps')} riser(s) with "
         f"{s.get('tread_depth')} m treads{walls}, seed {s.get('seed')}, {s.get('num_envs')} worlds on "
         f"{s.get('device')}; actions: {actions}. "
         "Success: climbed onto the top landing (base past the last riser, every wheel or foot on the landing) "

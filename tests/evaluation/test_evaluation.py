@@ -480,6 +480,8 @@ def test_sampled_actions_follow_the_policy_std_and_repeat_with_the_seed(tmp_path
     assert json.loads((out / "eval.json").read_text())["results"][0]["settings"]["actions"] == "sampled"
     markdown = (out / "eval.md").read_text()
     assert "actions: sampled from each policy's Gaussian" in markdown and "side walls 0.5 m above" in markdown
+    settings = json.loads((out / "eval.json").read_text())["results"][0]["settings"]
+    assert (settings["command_frame"], settings["heading_stiffness"]) == ("world", 0.0)  # the run's: defaults
     # a TorchScript export holds only the mean: refused before any env is built
     exported, _ = export_policy(run)
     capsys.readouterr()
@@ -507,6 +509,20 @@ def test_solver_overflows_reach_the_report_and_survive_its_json():
     old = results[0].to_json()
     del old["solver_overflows"]
     assert EvalResult.from_json(old).solver_overflows is None
+
+
+def test_report_says_the_command_frame_and_heading_hold_it_evaluated_with():
+    """eval.md names the command frame and the heading hold of the policies' task (a student trained with the
+    hold is evaluated with it); a report written before the settings existed says neither."""
+    flags = {k: np.zeros(2, bool) for k in ("success", "climbed", "fell", "nonfinite")}
+    height = HeightResult.from_episodes(0.05, flags | {"time_to_climb": np.zeros(2)})
+    held = {"lin_vel_x_range": [0.3, 1.0], "command_frame": "base", "heading_stiffness": 0.5}
+    markdown = format_markdown([EvalResult("a", "ppo", "wheeled-stairs", (height,), settings=held)])
+    assert "forward command [0.3, 1.0] m/s (base frame), heading hold k = 0.5 1/s (0: off)," in markdown
+    old = format_markdown(
+        [EvalResult("a", "ppo", "wheeled-stairs", (height,), settings={"lin_vel_x_range": [0.3, 1.0]})]
+    )
+    assert "forward command [0.3, 1.0] m/s, " in old and "frame" not in old and "heading hold" not in old
 
 
 def test_gate_summary_counts():
