@@ -69,6 +69,15 @@ collect() {  # roots...: reports + logs of each (no .pt) in $phase.tgz; every ru
 cg_root=${ROOT:-runs/gpu/contact-guided}
 pk_root=runs/gpu/prior-knowledge
 read -r -a seeds <<< "${SEEDS:-0}"
+seed_runs() {  # ROOT RUN=CHECKPOINT...: each run folder under ROOT without a checkpoint starts from a copy of its own
+  local root=$1 seed; shift
+  for seed in "$@"; do
+    if ! ls "$root/${seed%%=*}"/model_*.pt > /dev/null 2>&1; then
+      mkdir -p "$root/${seed%%=*}" && cp "${seed#*=}" "$root/${seed%%=*}/" \
+        && echo "seeded $root/${seed%%=*} with ${seed#*=}" >> "$log"
+    fi
+  done
+}
 contact_guided() {  # TEACHER_ITERS STUDENT_ITERS [EPISODES]
   # SEED_TEACHER=results/<campaign>/checkpoints/teacher_model_<it>.pt continues a committed teacher (the
   # teacher stage resumes from it up to TEACHER_ITERS) instead of training one from scratch
@@ -76,30 +85,17 @@ contact_guided() {  # TEACHER_ITERS STUDENT_ITERS [EPISODES]
     mkdir -p "$cg_root/teacher" && cp "$SEED_TEACHER" "$cg_root/teacher/$(basename "$SEED_TEACHER" | sed 's/^teacher_//')"
   fi
   # SEED_STUDENTS="ppo/seed0=<checkpoint> gated-ppo-bc/seed0=<checkpoint>" continues students from checkpoints a
-  # call returned (a full one keeps Adam's state, a slimmed one restarts it): each student folder without a
-  # checkpoint starts from a copy of its own
-  local seed
-  for seed in ${SEED_STUDENTS:-}; do
-    if ! ls "$cg_root/${seed%%=*}"/model_*.pt > /dev/null 2>&1; then
-      mkdir -p "$cg_root/${seed%%=*}" && cp "${seed#*=}" "$cg_root/${seed%%=*}/" \
-        && echo "seeded $cg_root/${seed%%=*} with ${seed#*=}" >> "$log"
-    fi
-  done
+  # call returned (a full one keeps Adam's state, a slimmed one restarts it)
+  seed_runs "$cg_root" ${SEED_STUDENTS:-}
   run python -m newton_stairs reproduce contact-guided --root "$cg_root" --seeds "${seeds[@]}" \
     --num-envs "${NUM_ENVS:-4096}" --teacher-iterations "$1" --iterations "$2" --episodes "${3:-1000}" \
     --device "${DEVICE:-cuda:0}" --save-interval "${SAVE_INTERVAL:-100}" --jobs "${CG_JOBS:-${JOBS:-1}}" \
     ${CAMPAIGN_EXTRA:-} ${CG_EXTRA:-}
 }
 prior_knowledge() {  # ITERS [EPISODES]
-  # SEED_BIPEDS="px0=<checkpoint> px0.75=<checkpoint>" continues committed biped checkpoints: each P_x run folder
-  # of the pipeline without a checkpoint starts from a copy of its own (the run resumes from it up to ITERS)
-  local seed
-  for seed in ${SEED_BIPEDS:-}; do
-    if ! ls "$pk_root/${seed%%=*}"/model_*.pt > /dev/null 2>&1; then
-      mkdir -p "$pk_root/${seed%%=*}" && cp "${seed#*=}" "$pk_root/${seed%%=*}/" \
-        && echo "seeded $pk_root/${seed%%=*} with ${seed#*=}" >> "$log"
-    fi
-  done
+  # SEED_BIPEDS="px0=<checkpoint> px0.75=<checkpoint>" continues committed biped checkpoints (the run resumes
+  # from it up to ITERS)
+  seed_runs "$pk_root" ${SEED_BIPEDS:-}
   run python -m newton_stairs reproduce prior-knowledge --root "$pk_root" --num-envs "${NUM_ENVS:-4096}" \
     --iterations "$1" --episodes "${2:-200}" --device "${DEVICE:-cuda:0}" --save-interval "${SAVE_INTERVAL:-100}" \
     --jobs "${PK_JOBS:-${JOBS:-1}}" ${CAMPAIGN_EXTRA:-} ${PK_EXTRA:-}
