@@ -311,7 +311,11 @@ def train(cfg: TrainCfg, progress=print, env_cfg: EnvCfg | None = None) -> Path:
         cap_action_std(runner.alg.actor, wheels, cap, runner.alg.optimizer)
         progress(f"wheel actions' std held at or below {cap:g} (algo_cfg.wheel_max_noise_std)")
     if lead:  # rank 0's env config (its seed offset is 0)
-        (run_dir / "config.json").write_text(json.dumps(_jsonable({"train": cfg, "env": env_cfg}), indent=2) + "\n")
+        # the offset resolved (None: the robot's standing base height), so that a fresh run's config.json and its
+        # resumed continuation's agree: eval's method_labels tells runs apart by their configs
+        obs = dataclasses.replace(env_cfg.obs, height_scan_offset=env.scan_offset)
+        saved_cfg = {"train": cfg, "env": dataclasses.replace(env_cfg, obs=obs)}
+        (run_dir / "config.json").write_text(json.dumps(_jsonable(saved_cfg), indent=2) + "\n")
     remaining = cfg.max_iterations - runner.current_learning_iteration
     if remaining > 0:
         runner.learn(num_learning_iterations=remaining, init_at_random_ep_len=resume is None)

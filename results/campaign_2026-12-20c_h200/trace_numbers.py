@@ -3,16 +3,20 @@ per-riser wheel f_xy peaks and the BC weight w before the stairs and on the land
 each probe's falls by kind (against a side wall or not, on the landing or the stairs, tipped over) and the heading
 error of the episodes that ended early against the others (probe_<algo>_15cm.json).
 
-    python results/campaign_2026-12-20c_h200/trace_numbers.py
+    python results/campaign_2026-12-20c_h200/trace_numbers.py [FOLDER]
+
+FOLDER (default this one) is another campaign folder with the same files, e.g. results/campaign_2026-12-20d_h200;
+a probe it lacks is skipped.
 """
 
 import json
+import sys
 from pathlib import Path
 from statistics import median
 
 import numpy as np
 
-HERE = Path(__file__).parent
+HERE = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).parent
 RUNS = ("ppo", "ppo-bc", "gated-ppo-bc")
 WALL_Y = 0.5  # [m] a base this far to the side touches a side wall (0.75 m) with its body
 TIPPED = 0.2  # [rad] tilt from upright of a base that tipped over
@@ -35,7 +39,10 @@ def gates() -> None:
 
 def probes() -> None:
     for algo in RUNS:
-        probe = json.loads((HERE / f"probe_{algo}_15cm.json").read_text())
+        path = HERE / f"probe_{algo}_15cm.json"
+        if not path.is_file():
+            continue
+        probe = json.loads(path.read_text())
         falls, early, heading = probe["falls"], probe["ended_early"], probe["heading_max_abs"]
         landing = probe["last_riser_x"] - probe["first_riser_x"] + 0.05  # base x from the first riser
         wall = [f for f in falls if abs(f["base_y"]) > WALL_Y]

@@ -98,14 +98,15 @@ def test_a_checkpoint_without_curricula_resumes_with_fresh_ones(tmp_path, teache
 
 def test_a_resume_keeps_the_height_scan_offset_its_checkpoint_read(tmp_path, teacher_run, capsys):
     """A fresh run reads its scans with the robot's standing base height subtracted and says so in every
-    checkpoint; a checkpoint saved before the offset existed read 0, and resuming it keeps 0 (config.json
-    too); a config.json without the field loads as 0."""
+    checkpoint and in config.json (resolved, so that its resumed continuation's config.json is the same); a
+    checkpoint saved before the offset existed read 0, and resuming it keeps 0 (config.json too); a
+    config.json without the field loads as 0."""
     import shutil
 
     from newton_stairs.runner import SCAN_OFFSET_KEY, load_run_config
 
     fresh = torch.load(teacher_run / "model_1.pt", weights_only=False)["infos"][SCAN_OFFSET_KEY]
-    assert json.loads((teacher_run / "config.json").read_text())["env"]["obs"]["height_scan_offset"] is None
+    assert json.loads((teacher_run / "config.json").read_text())["env"]["obs"]["height_scan_offset"] == fresh
     assert 0.3 < fresh < 1.0  # the wheeled biped's standing base height [m]
     run = tmp_path / "teacher"
     shutil.copytree(teacher_run, run)
@@ -116,6 +117,8 @@ def test_a_resume_keeps_the_height_scan_offset_its_checkpoint_read(tmp_path, tea
     assert main(["train", "--algo", "teacher", "--run-dir", str(plain), *SMALL, "--max-iterations", "3"]) == 0
     assert "height scan" not in capsys.readouterr().out
     assert torch.load(plain / "model_2.pt", weights_only=False)["infos"][SCAN_OFFSET_KEY] == fresh
+    resumed, first = (json.loads((r / "config.json").read_text())["env"] for r in (plain, teacher_run))
+    assert resumed == first
     saved = torch.load(run / "model_1.pt", weights_only=False)
     del saved["infos"][SCAN_OFFSET_KEY]
     torch.save(saved, run / "model_1.pt")
@@ -474,10 +477,12 @@ def test_run_config_rebuilds_the_env_config_it_was_trained_with(teacher_run):
     import dataclasses
 
     from newton_stairs.config import biped_stairs
-    from newton_stairs.runner import _jsonable, _rebuild, env_cfg_for, load_run_config
+    from newton_stairs.runner import SCAN_OFFSET_KEY, _jsonable, _rebuild, env_cfg_for, load_run_config
 
     cfg, env_cfg = load_run_config(teacher_run)
-    assert env_cfg == env_cfg_for(cfg)
+    preset = env_cfg_for(cfg)  # with the height-scan offset resolved, as the run read it
+    offset = torch.load(teacher_run / "model_1.pt", weights_only=False)["infos"][SCAN_OFFSET_KEY]
+    assert env_cfg == dataclasses.replace(preset, obs=dataclasses.replace(preset.obs, height_scan_offset=offset))
     custom = dataclasses.replace(biped_stairs(height_scan_px=0.25), num_envs=3)  # a P_x no preset has
     saved = json.loads(json.dumps(_jsonable(custom)))
     assert _rebuild(biped_stairs(), saved) == custom
