@@ -69,11 +69,13 @@ collect() {  # roots...: reports + logs of each (no .pt) in $phase.tgz; every ru
 cg_root=${ROOT:-runs/gpu/contact-guided}
 pk_root=runs/gpu/prior-knowledge
 read -r -a seeds <<< "${SEEDS:-0}"
-seed_runs() {  # ROOT RUN=CHECKPOINT...: each run folder under ROOT without a checkpoint starts from a copy of its own
-  local root=$1 seed; shift
+seed_runs() {  # ROOT RUN=CHECKPOINT...: each run folder under ROOT without a checkpoint starts from a copy of its own,
+  # named model_<it>.pt as the pipeline's resume looks for it (e.g. a committed teacher_model_699.pt)
+  local root=$1 seed name; shift
   for seed in "$@"; do
+    name=$(basename "${seed#*=}")
     if ! ls "$root/${seed%%=*}"/model_*.pt > /dev/null 2>&1; then
-      mkdir -p "$root/${seed%%=*}" && cp "${seed#*=}" "$root/${seed%%=*}/" \
+      mkdir -p "$root/${seed%%=*}" && cp "${seed#*=}" "$root/${seed%%=*}/model_${name##*model_}" \
         && echo "seeded $root/${seed%%=*} with ${seed#*=}" >> "$log"
     fi
   done
@@ -81,9 +83,7 @@ seed_runs() {  # ROOT RUN=CHECKPOINT...: each run folder under ROOT without a ch
 contact_guided() {  # TEACHER_ITERS STUDENT_ITERS [EPISODES]
   # SEED_TEACHER=results/<campaign>/checkpoints/teacher_model_<it>.pt continues a committed teacher (the
   # teacher stage resumes from it up to TEACHER_ITERS) instead of training one from scratch
-  if [ -n "${SEED_TEACHER:-}" ] && ! ls "$cg_root"/teacher/model_*.pt > /dev/null 2>&1; then
-    mkdir -p "$cg_root/teacher" && cp "$SEED_TEACHER" "$cg_root/teacher/$(basename "$SEED_TEACHER" | sed 's/^teacher_//')"
-  fi
+  seed_runs "$cg_root" ${SEED_TEACHER:+"teacher=$SEED_TEACHER"}
   # SEED_STUDENTS="ppo/seed0=<checkpoint> gated-ppo-bc/seed0=<checkpoint>" continues students from checkpoints a
   # call returned (a full one keeps Adam's state, a slimmed one restarts it)
   seed_runs "$cg_root" ${SEED_STUDENTS:-}

@@ -79,11 +79,12 @@ def test_seed_students_lays_out_each_student_folder_once(tmp_path):
     calls, env = _stand_in(tmp_path)
     seeds = tmp_path / "committed"
     seeds.mkdir()
-    for name, text in (("model_2750.pt", "teacher"), ("model_999.pt", "ppo"), ("model_998.pt", "gated")):
+    # a committed teacher named as the early campaigns did: its copy is model_<it>.pt, as the resume looks for it
+    for name, text in (("teacher_model_2750.pt", "teacher"), ("model_999.pt", "ppo"), ("model_998.pt", "gated")):
         (seeds / name).write_text(text)
     env |= {
         "ROOT": "runs/gpu/cg",
-        "SEED_TEACHER": str(seeds / "model_2750.pt"),
+        "SEED_TEACHER": str(seeds / "teacher_model_2750.pt"),
         "SEED_STUDENTS": f"ppo/seed0={seeds / 'model_999.pt'} gated-ppo-bc/seed0={seeds / 'model_998.pt'}",
     }
     root = tmp_path / "runs" / "gpu" / "cg"
@@ -105,3 +106,4 @@ def test_seed_students_lays_out_each_student_folder_once(tmp_path):
     assert "--root runs/gpu/cg" in line and "--teacher-iterations 2750 --iterations 1500" in line
     log = (tmp_path / "out" / "contact-guided.log").read_text()
     assert "seeded runs/gpu/cg/ppo/seed0 with" in log and "seeded runs/gpu/cg/gated-ppo-bc/seed0 with" in log
+    assert "seeded runs/gpu/cg/teacher with" in log
