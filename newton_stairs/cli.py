@@ -296,6 +296,7 @@ def eval_cmd(
     max_envs: int = DEFAULT_EVAL.max_envs,
     wall_height: float | None = DEFAULT_EVAL.wall_height,
     top_length: float | None = DEFAULT_EVAL.top_length,
+    lane_lookahead: float | None = DEFAULT_EVAL.lane_lookahead,
     sample_actions: bool = DEFAULT_EVAL.sample_actions,
     gate_trace_height: float | None = None,
 ) -> int:
@@ -322,6 +323,8 @@ def eval_cmd(
         wall_height: Side walls above the landing [m]; default: the task's (0.5); 0 opens the sides.
         top_length: Top landing depth [m]; default: long enough to walk on at the fastest command until the
             episode ends; 2.0: the landing of evaluations before it, which ended in a drop.
+        lane_lookahead: Lane keeping [m]: the heading hold steers back toward the stairs' centreline at this
+            distance ahead, as an operator would; default: the task's (0, off); needs a task with a heading hold.
         sample_actions: Sample each action from the policy's Gaussian (its learned std, as in training) instead
             of acting with its mean; rsl-rl checkpoints only (a TorchScript export holds only the mean).
         gate_trace_height: Riser height [m] of one more episode per policy, recorded per control step: wheel
@@ -355,6 +358,7 @@ def eval_cmd(
         max_envs=max_envs,
         wall_height=wall_height,
         top_length=top_length,
+        lane_lookahead=lane_lookahead,
         sample_actions=sample_actions,
     )
     names = policy_name or (None,) * len(checkpoint)

@@ -256,6 +256,11 @@ class CommandCfg:
     per-episode yaw_rate_range draw."""
     heading_max_yaw_rate: float = 1.0
     """[rad/s] Bound of the heading-hold yaw-rate command."""
+    lane_lookahead: float = 0.0
+    """[m] > 0 (with heading_stiffness > 0) turns the held heading toward the stairs' centreline (world y = 0):
+    the target becomes -atan2(y, lane_lookahead), the heading that points at the centreline this far ahead, so
+    a robot that drifted sideways is steered back, as an operator would; 0 holds world +x only (runs saved
+    before this field existed)."""
     curriculum: bool = False
     """Widen lin_vel_x_range by curriculum_step on both sides when tracking reaches the threshold."""
     curriculum_threshold: float = 0.8
@@ -285,6 +290,17 @@ class CommandCfg:
             math.isfinite(self.heading_max_yaw_rate) and self.heading_max_yaw_rate > 0,
             "commands.heading_max_yaw_rate",
             f"must be > 0, got {self.heading_max_yaw_rate}",
+        )
+        check(
+            math.isfinite(self.lane_lookahead) and self.lane_lookahead >= 0,
+            "commands.lane_lookahead",
+            f"must be >= 0 m (0: off), got {self.lane_lookahead}",
+        )
+        check(
+            self.lane_lookahead == 0 or self.heading_stiffness > 0,
+            "commands.lane_lookahead",
+            f"needs commands.heading_stiffness > 0 (lane keeping steers the held heading), got lane_lookahead "
+            f"{self.lane_lookahead} with heading_stiffness 0",
         )
         check(
             self.heading_stiffness == 0 or tuple(self.yaw_rate_range) == (0.0, 0.0),

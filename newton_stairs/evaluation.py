@@ -242,6 +242,10 @@ class EvalCfg:
     """Top landing depth [m]; None: long enough that a robot walking at the fastest forward command is still on
     it when the episode ends (``config.landing_for_episode``), so "no fall for the rest of the episode" is not
     a speed limit; 2.0 gives the landing of evaluations before ``landing_for_episode``, which ended in a drop."""
+    lane_lookahead: float | None = None
+    """Lane keeping [m] of the heading hold (``CommandCfg.lane_lookahead``): None keeps the task's (0, off, for
+    every run so far); > 0 steers the held heading back toward the stairs' centreline, the point this far
+    ahead, as an operator would. Needs a task with a heading hold (``commands.heading_stiffness > 0``)."""
     sample_actions: bool = False
     """Sample every action from the policy's Gaussian (its learned std, as in training; torch seeded with
     ``seed``) instead of acting with its mean, the default and how a deployed policy acts. Needs rsl-rl
@@ -267,6 +271,11 @@ class EvalCfg:
             self.wall_height is None or self.wall_height >= 0,
             "wall_height",
             f"must be >= 0 (0: no walls), got {self.wall_height}",
+        )
+        check(
+            self.lane_lookahead is None or (math.isfinite(self.lane_lookahead) and self.lane_lookahead >= 0),
+            "lane_lookahead",
+            f"must be >= 0 m (0: off), got {self.lane_lookahead}",
         )
         check(
             self.top_length is None or self.top_length > 0,
@@ -316,13 +325,19 @@ def eval_env_cfg(task_cfg: EnvCfg, cfg: EvalCfg) -> EnvCfg:
     else:  # from the evaluated layout alone: a run trained on a shorter landing is measured on the long one too
         top = landing_for_episode(dataclasses.replace(terrain, top_length=TerrainCfg.top_length), speed[1], seconds)
     terrain = dataclasses.replace(terrain, top_length=top)
+    lane = c.lane_lookahead if cfg.lane_lookahead is None else cfg.lane_lookahead
+    check(
+        lane == 0 or c.heading_stiffness > 0,
+        "lane_lookahead",
+        f"needs a task with a heading hold (commands.heading_stiffness > 0); task {task_cfg.task} has none",
+    )
     return dataclasses.replace(
         task_cfg,
         num_envs=cfg.num_envs,
         seed=cfg.seed,
         episode_length_s=seconds,
         terrain=terrain,
-        commands=dataclasses.replace(c, lin_vel_x_range=speed, curriculum=False),
+        commands=dataclasses.replace(c, lin_vel_x_range=speed, curriculum=False, lane_lookahead=lane),
     )
 
 
@@ -784,6 +799,7 @@ def evaluate_policies(
             "lin_vel_x_range": list(env_cfg.commands.lin_vel_x_range),
             "command_frame": env_cfg.commands.frame,
             "heading_stiffness": env_cfg.commands.heading_stiffness,
+            "lane_lookahead": env_cfg.commands.lane_lookahead,
             "num_steps": env_cfg.terrain.num_steps,
             "tread_depth": cfg.tread_depth,
             "seed": cfg.seed,
@@ -1205,6 +1221,8 @@ def format_markdown(results: Sequence[EvalResult]) -> str:
     frame = f" ({s['command_frame']} frame)" if "command_frame" in s else ""
     if "heading_stiffness" in s:
         frame += f", heading hold k = {s['heading_stiffness']} 1/s (0: off)"
+    if "lane_lookahead" in s:
+        frame += f", lane keeping {s['lane_lookahead']} m ahead (0: off)"
     lines = [
         "# Stair evaluation",
         "",

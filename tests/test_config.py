@@ -72,11 +72,15 @@ def test_height_scan_offset_names_the_field(offset):
             "commands.yaw_rate_range",
             "must be (0, 0) with commands.heading_stiffness > 0",
         ),
+        ({"heading_stiffness": 0.5, "lane_lookahead": -1.0}, "commands.lane_lookahead", "must be >= 0 m (0: off)"),
+        ({"lane_lookahead": 2.0}, "commands.lane_lookahead", "needs commands.heading_stiffness > 0"),
     ],
 )
 def test_heading_hold_names_the_field(kwargs, field, message):
     assert CommandCfg().heading_stiffness == 0.0  # off unless asked for: runs saved before it load unchanged
     CommandCfg(heading_stiffness=0.5)
+    assert CommandCfg().lane_lookahead == 0.0  # lane keeping too
+    CommandCfg(heading_stiffness=0.5, lane_lookahead=2.0)
     with pytest.raises(ConfigError) as err:
         CommandCfg(**kwargs)
     assert err.value.field == field and message in str(err.value)

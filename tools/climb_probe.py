@@ -4,27 +4,28 @@
         --riser-height 0.15 --worlds 64 --num-steps 1 --json probe.json
 
 Runs one episode per world (the evaluation's env: one staircase of ``--riser-height``, no curricula) and, at the
-control step a world's flag latches, records its base (x past the last riser, y, z, the terrain height under it)
-and the position of each wheel or foot. A base far to the side (|y| beyond half the stair width) or feet below
-the top mean the rule counted a robot that did not climb. Also, for every world's episode, how far the base got
-(the furthest base x before the episode ended), whether it ended early (a fall), to tell a robot that stands
-still from one that stalls at the first riser, how much its heading turned in all (a robot that drives in
-circles turns many radians) and how far it got from the stairs' heading (+x). For each episode that ended early,
-where it fell: its base (x from the first riser, y, z, tilt from upright) at the control step before the end, and
-the base and thigh contact forces of the ending step. ``--approach-length 12`` puts the stairs out of reach, to
-tell falls on the stairs from falls on the flat; ``--top-length 2`` shortens the top landing to the old one,
-whose far edge is within reach, to tell falls off it from the others; ``--wall-height 0`` removes the side walls;
-``--heading-stiffness 0.5`` turns on the heading hold of the yaw-rate command. ``--sample-actions --sample-only 6
-7`` samples only the wheel actions (the others act with the mean), to tell which action noise a policy relies on;
-``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a constant to every action taken (here the wheels'). Also, over the
-control steps of every world's episode, the actions taken and (wheeled biped) contact gates ``[w, gate_up,
-gate_down]`` in two zones of base x: on the flat, more than 0.8 m before the first riser, and at the first riser
-(0.25 m before it to 0.05 m past it), to tell a robot that pushes against the riser from one that stands at it;
-``--teacher`` adds a teacher's leg actions on the same states and L_bc against them; ``--legs-from-teacher``
-acts with them instead of the student's legs, and ``--wheel-action 0`` holds both wheels' velocity targets at 0
-(``--wheel-action-within 0.25``: only from 0.25 m before the first riser on), to tell the teacher's legs on the
-student's wheels from the student's legs. Prints one line per latch,
-the counts, the furthest-x quantiles, the heading, where the falls were and the zones; ``--json`` writes them.
+control step a world's flag latches, records its base (x past the last riser, y, z, the terrain height under it) and
+the position of each wheel or foot. A base far to the side (|y| beyond half the stair width) or feet below the top
+mean the rule counted a robot that did not climb. Also, for every world's episode, how far the base got (the
+furthest base x before the episode ended), whether it ended early (a fall), to tell a robot that stands still from
+one that stalls at the first riser, how much its heading turned in all (a robot that drives in circles turns many
+radians), how far it got from the stairs' heading (+x) and from their centreline (|y|). For each episode that ended
+early, where it fell: its base (x from the first riser, y, z, tilt from upright) at the control step before the end,
+and the base and thigh contact forces of the ending step. ``--approach-length 12`` puts the stairs out of reach, to
+tell falls on the stairs from falls on the flat; ``--top-length 2`` shortens the top landing to the old one, whose
+far edge is within reach, to tell falls off it from the others; ``--wall-height 0`` removes the side walls;
+``--heading-stiffness 0.5`` turns on the heading hold of the yaw-rate command, ``--lane-lookahead 2`` steers it back
+toward the centreline 2 m ahead. ``--sample-actions --sample-only 6 7`` samples only the wheel actions (the others
+act with the mean), to tell which action noise a policy relies on; ``--action-offset 0 0 0 0 0 0 0.5 0.5`` adds a
+constant to every action taken (here the wheels'). Also, over the control steps of every world's episode, the
+actions taken and (wheeled biped) contact gates ``[w, gate_up, gate_down]`` in two zones of base x: on the flat,
+more than 0.8 m before the first riser, and at the first riser (0.25 m before it to 0.05 m past it), to tell a robot
+that pushes against the riser from one that stands at it; ``--teacher`` adds a teacher's leg actions on the same
+states and L_bc against them; ``--legs-from-teacher`` acts with them instead of the student's legs, and
+``--wheel-action 0`` holds both wheels' velocity targets at 0 (``--wheel-action-within 0.25``: only from 0.25 m
+before the first riser on), to tell the teacher's legs on the student's wheels from the student's legs. Prints one
+line per latch, the counts, the furthest-x quantiles, the heading, where the falls were and the zones; ``--json``
+writes them.
 Exit 2 on bad input.
 """
 
@@ -64,6 +65,10 @@ class Args:
     heading_stiffness: float | None = None
     """Heading hold of the yaw-rate command [1/s] (``commands.heading_stiffness``); default the run's. E.g. 0.5
     on a run trained without it, to tell whether a gait that turns away follows a yaw command back."""
+    lane_lookahead: float | None = None
+    """Lane keeping of the heading hold [m] (``commands.lane_lookahead``); default the run's (0, off). E.g. 2
+    steers the held heading back toward the centreline 2 m ahead, to tell a robot that drifts into a side wall
+    for want of a steering command from one that cannot follow it."""
     json: Path | None = None
     """Also write the latches as JSON here."""
     sample_actions: bool = False
@@ -220,7 +225,8 @@ def probe(args: Args) -> dict:
     env_cfg = dataclasses.replace(eval_env_cfg(spec.task_cfg, cfg), num_envs=args.worlds)
     terrain = {"approach_length": args.approach_length, "top_length": args.top_length, "wall_height": args.wall_height}
     env_cfg = _overridden(env_cfg, "terrain", terrain)
-    env_cfg = _overridden(env_cfg, "commands", {"heading_stiffness": args.heading_stiffness})
+    commands = {"heading_stiffness": args.heading_stiffness, "lane_lookahead": args.lane_lookahead}
+    env_cfg = _overridden(env_cfg, "commands", commands)
     if args.teacher is not None:
         from newton_stairs.runner import teacher_command_frame_of
 
@@ -246,6 +252,7 @@ def probe(args: Args) -> dict:
     latched, ended = np.zeros(args.worlds, bool), np.zeros(args.worlds, bool)
     furthest, ended_early = np.full(args.worlds, -np.inf), np.zeros(args.worlds, bool)
     turned, heading, off_heading = np.zeros(args.worlds), None, np.zeros(args.worlds)
+    off_centre = np.zeros(args.worlds)
     rows, falls = [], []
     steps = env.max_episode_length if args.max_steps is None else min(args.max_steps, env.max_episode_length)
     zones = ZoneStats(level.first_riser_x)
@@ -301,6 +308,7 @@ def probe(args: Args) -> dict:
                 turned[going] += np.abs((now - heading + np.pi) % (2 * np.pi) - np.pi)[going]
             heading = now
             off_heading[going] = np.maximum(off_heading[going], np.abs(now)[going])
+            off_centre[going] = np.maximum(off_centre[going], np.abs(q[going, 0, 1]))
             time_out = extras["time_outs"].cpu().numpy().astype(bool)
             ending = np.nonzero(~ended & done & ~time_out)[0]
             if ending.size:  # base, left and right thigh: the step's sensor, which a reset leaves as it was
@@ -347,11 +355,13 @@ def probe(args: Args) -> dict:
         "landing_end_x": level.last_riser_x + level.top_length,
         "wall_height": level.wall_height,
         "heading_stiffness": env.cfg.commands.heading_stiffness,
+        "lane_lookahead": env.cfg.commands.lane_lookahead,
         "latched": rows,
         "falls": falls,
         "furthest_base_x": [float(x) for x in furthest],
         "heading_turned": [float(t) for t in turned],
         "heading_max_abs": [float(h) for h in off_heading],
+        "lateral_max_abs": [float(y) for y in off_centre],
         "ended_early": [bool(e) for e in ended_early],
         "teacher": None if args.teacher is None else str(args.teacher),
         "teacher_command_frame": env.cfg.teacher_command_frame if args.teacher is not None else None,
@@ -441,6 +451,11 @@ def main(args: Args) -> None:
     print(f"heading turned over the episode [rad] (min, quartiles, max): {', '.join(f'{t:.1f}' for t in turned)}")
     off = np.quantile(report["heading_max_abs"], [0, 0.25, 0.5, 0.75, 1])
     print(f"largest |heading| from the stairs' +x [rad] (min, quartiles, max): {', '.join(f'{h:.2f}' for h in off)}")
+    side = np.quantile(report["lateral_max_abs"], [0, 0.25, 0.5, 0.75, 1])
+    print(
+        f"largest |base y| from the centreline [m] (min, quartiles, max): {', '.join(f'{y:.2f}' for y in side)}; "
+        f"the stairs' half width {report['stair_half_width']:g}"
+    )
     print(fall_summary(report))
 
     def vec(values):

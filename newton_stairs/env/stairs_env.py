@@ -558,7 +558,11 @@ class StairsEnv(VecEnv):
         c = cfg.commands
         if c.heading_stiffness > 0:  # every world, reset or not: the heading error of the pose just observed
             commands.compute_heading_commands(
-                self.base_pose, self.commands, stiffness=c.heading_stiffness, max_yaw_rate=c.heading_max_yaw_rate
+                self.base_pose,
+                self.commands,
+                stiffness=c.heading_stiffness,
+                max_yaw_rate=c.heading_max_yaw_rate,
+                lane_lookahead=c.lane_lookahead,
             )
         rewards.reset_reward_state(
             mask=self.reset_mask, feet_air_time=self.feet_air_time, last_actions=self.last_actions,

@@ -9,6 +9,10 @@
 # SPREAD_FROM (750) on, and seed 0's committed it. 999 (12-20c) beside them, into $OUT/eval_spread: 12-20d found one
 # checkpoint's mean-action success moving by 20-55 points between it. 999 and 1499, so one checkpoint per seed does
 # not measure a method; the iteration-999 rows of the two seeds give eval's per-method mean over seeds.
+# SPREAD_LANE=2 (a third call, with SPREAD_ONLY=1 to skip the pipeline) evaluates the same checkpoints and seed 0's
+# it. 1499 (12-20d) with the heading hold's lane keeping 2 m ahead (--lane-lookahead, added 12-21), into
+# $OUT/eval_spread_lane2: 12-20d's probes found the falls on the landing were drifts into a side wall, which the
+# heading hold alone does not steer back from.
 # Slim the tree first:
 #   bash tools/gpu_slim_tree.sh out results/campaign_2026-12-20b_h200/checkpoints/teacher \
 #     results/campaign_2026-12-20c_h200/checkpoints results/campaign_2026-12-20d_h200/checkpoints \
@@ -20,21 +24,25 @@ here=results/campaign_2026-12-20d_h200/checkpoints
 root=runs/gpu/contact-guided-t2750
 students=""
 for algo in ppo ppo-bc gated-ppo-bc; do students="$students $algo/seed1=$here/$algo/seed1/model_400.pt"; done
-SEEDS=1 SEED_STUDENTS="${students# }" SKIP_CHECKPOINTS=teacher/ TEACHER_ITERS=2750 STUDENT_ITERS=${STUDENT_ITERS:-1000} \
-  SEED_TEACHER=results/campaign_2026-12-20b_h200/checkpoints/teacher/model_2750.pt \
-  bash results/campaign_2026-12-20_h200/gpu_call_teacher_students.sh
+if [ "${SPREAD_ONLY:-0}" != 1 ]; then
+  SEEDS=1 SEED_STUDENTS="${students# }" SKIP_CHECKPOINTS=teacher/ TEACHER_ITERS=2750 STUDENT_ITERS=${STUDENT_ITERS:-1000} \
+    SEED_TEACHER=results/campaign_2026-12-20b_h200/checkpoints/teacher/model_2750.pt \
+    bash results/campaign_2026-12-20_h200/gpu_call_teacher_students.sh
+fi
 if [ "${SPREAD:-0}" = 1 ]; then
-  args=()
+  args=() lane=() spread=eval_spread
+  if [ -n "${SPREAD_LANE:-}" ]; then lane=(--lane-lookahead "$SPREAD_LANE") spread=eval_spread_lane$SPREAD_LANE; fi
   for algo in ppo ppo-bc gated-ppo-bc; do
     args+=(--checkpoint "results/campaign_2026-12-20c_h200/checkpoints/$algo/seed0/model_999.pt")
+    [ -n "${SPREAD_LANE:-}" ] && args+=(--checkpoint "$here/$algo/seed0/model_1499.pt")
     for ckpt in $(ls "$root/$algo/seed1"/model_*.pt | sort -V); do
       it=${ckpt##*model_}
       [ "${it%.pt}" -ge "${SPREAD_FROM:-750}" ] && args+=(--checkpoint "$ckpt")
     done
   done
   echo "=== eval spread: ${#args[@]} arguments ($(date -u +%H:%M:%S))"
-  timeout "${SPREAD_SECONDS:-300}" python -m newton_stairs eval --device "${DEVICE:-cuda:0}" \
-    --episodes "${SPREAD_EPISODES:-500}" --riser-heights 0.05 0.1 0.15 "${args[@]}" --out "$OUT/eval_spread" 2>&1 \
+  timeout "${SPREAD_SECONDS:-300}" python -m newton_stairs eval --device "${DEVICE:-cuda:0}" "${lane[@]}" \
+    --episodes "${SPREAD_EPISODES:-500}" --riser-heights 0.05 0.1 0.15 "${args[@]}" --out "$OUT/$spread" 2>&1 \
     | grep -v "linesearch iterations\|disable the print" | tail -40
   echo "=== eval spread exit ${PIPESTATUS[0]} ($(date -u +%H:%M:%S))"
   ls -la "$OUT"

@@ -207,6 +207,23 @@ def test_heading_hold_turns_the_yaw_rate_command_back_to_the_stairs(frame, npref
     np.testing.assert_allclose(env.reward_values.numpy()[:, column], track, rtol=1e-3, atol=1e-5)
 
 
+def test_lane_keeping_steers_a_base_that_drifted_sideways_back_to_the_centreline():
+    """commands.lane_lookahead 2 m with the heading hold k = 1 1/s: bases moved 0.5 m left and right of the
+    stairs' centreline (y = 0 of each world's frame), facing +x, are told to turn back toward it, -+atan(0.25)
+    rad/s; the env's lane is the world frame's y, not a global one."""
+    commands = CommandCfg(frame="base", heading_stiffness=1.0, lane_lookahead=2.0)
+    env = make(num_envs=2, commands=commands, spawn_yaw_noise=0.0, spawn_xy_noise=0.0)
+    env.reset(seed=3)
+    np.testing.assert_allclose(env.commands.numpy()[:, 2], 0.0, atol=1e-4)  # on the centreline, facing +x
+    q = world_view(env, env.scene.state_0.joint_q)
+    q[0, 1], q[1, 1] = 0.5, -0.5
+    env.step(torch.zeros(2, env.num_actions))
+    y, heading = env.base_pose.numpy()[:, 1], _heading(env)
+    np.testing.assert_allclose(y, [0.5, -0.5], atol=0.02)
+    np.testing.assert_allclose(env.commands.numpy()[:, 2], -np.arctan2(y, 2.0) - heading, atol=1e-5)
+    np.testing.assert_allclose(env.commands.numpy()[:, 2], [-0.245, 0.245], atol=0.03)
+
+
 def test_terrain_curriculum_moves_levels_up_and_down():
     env = make(num_envs=2, terrain=TerrainCfg(init_level_max=3), episode_length_s=0.2)
     env.reset(levels=[3, 3])

@@ -239,6 +239,7 @@ def test_world_quotas_split_each_heights_episodes_evenly():
         ({"lin_vel_x_range": (0.0, 1.0)}, "lin_vel_x_range"),
         ({"max_envs": 2}, "max_envs"),
         ({"wall_height": -0.1}, "wall_height"),
+        ({"lane_lookahead": -1.0}, "lane_lookahead"),
     ],
 )
 def test_bad_eval_settings_name_their_flag(kwargs, field):
@@ -271,6 +272,23 @@ def test_eval_terrain_keeps_the_tasks_walls_unless_told():
     opened = eval_env_cfg(task, EvalCfg(riser_heights=(0.05,), wall_height=0.0))
     assert "wall_0" in StairTerrain(kept.terrain).box_names
     assert "wall_0" not in StairTerrain(opened.terrain).box_names
+
+
+def test_eval_lane_keeping_steers_the_tasks_heading_hold():
+    """--lane-lookahead sets the heading hold's lane keeping of the evaluated env (the task's otherwise, off);
+    a task without a heading hold is refused, naming the flag."""
+    from newton_stairs.config import wheeled_stairs
+    from newton_stairs.evaluation import eval_env_cfg
+
+    task = wheeled_stairs()
+    held = dataclasses.replace(task, commands=dataclasses.replace(task.commands, heading_stiffness=0.5))
+    assert eval_env_cfg(held, EvalCfg(riser_heights=(0.05,))).commands.lane_lookahead == 0.0
+    steered = eval_env_cfg(held, EvalCfg(riser_heights=(0.05,), lane_lookahead=2.0)).commands
+    assert (steered.heading_stiffness, steered.lane_lookahead) == (0.5, 2.0)
+    assert task.commands.heading_stiffness == 0.0
+    with pytest.raises(ConfigError) as err:
+        eval_env_cfg(task, EvalCfg(riser_heights=(0.05,), lane_lookahead=2.0))
+    assert err.value.field == "lane_lookahead" and "needs a task with a heading hold" in err.value.message
 
 
 @pytest.mark.parametrize("per_world", [False, True])
@@ -519,6 +537,11 @@ def test_report_says_the_command_frame_and_heading_hold_it_evaluated_with():
     held = {"lin_vel_x_range": [0.3, 1.0], "command_frame": "base", "heading_stiffness": 0.5}
     markdown = format_markdown([EvalResult("a", "ppo", "wheeled-stairs", (height,), settings=held)])
     assert "forward command [0.3, 1.0] m/s (base frame), heading hold k = 0.5 1/s (0: off)," in markdown
+    steered = format_markdown(
+        [EvalResult("a", "ppo", "wheeled-stairs", (height,), settings=held | {"lane_lookahead": 2.0})]
+    )
+    assert "heading hold k = 0.5 1/s (0: off), lane keeping 2.0 m ahead (0: off)," in steered
+    assert "lane keeping" not in markdown  # a report written before the setting existed
     old = format_markdown(
         [EvalResult("a", "ppo", "wheeled-stairs", (height,), settings={"lin_vel_x_range": [0.3, 1.0]})]
     )

@@ -140,10 +140,13 @@ def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, ca
     tool = load_tool("climb_probe")
     out = tmp_path / "probe.json"
     args = tool.Args(checkpoint=checkpoint, riser_height=0.05, worlds=2, max_steps=50, approach_length=3.0, json=out)
-    tool.main(dataclasses.replace(args, top_length=4.0, wall_height=0.0, heading_stiffness=0.5))
+    tool.main(dataclasses.replace(args, top_length=4.0, wall_height=0.0, heading_stiffness=0.5, lane_lookahead=2.0))
     report = json.loads(out.read_text())
     assert report["wall_height"] == 0.0  # the task's 0.5 m walls removed
     assert report["heading_stiffness"] == 0.5  # the run trained without the heading hold
+    assert report["lane_lookahead"] == 2.0
+    # largest |base y| from the centreline: the spawn is within 0.05 m of it, a tip-over moves it little
+    assert len(report["lateral_max_abs"]) == 2 and all(0 <= y < 0.3 for y in report["lateral_max_abs"])
     # largest |heading| from +x per episode: the spawn faces +x, a tip-over turns it little
     assert len(report["heading_max_abs"]) == 2 and all(0 <= h <= math.pi for h in report["heading_max_abs"])
     # the stairs moved: first riser at 3 m, the last 4 treads of 0.5 m on, the 4 m landing after it
@@ -158,6 +161,7 @@ def test_falls_record_where_each_early_ended_episode_was(load_tool, tmp_path, ca
         assert len(fall["forbidden_contact_force"]) == 3 and all(0 <= f <= 1 for f in fall["forbidden_contact_force"])
     printed = capsys.readouterr().out
     assert "falls: 2, base before the first riser 2, over the stairs and landing 0" in printed
+    assert "largest |base y| from the centreline [m] (min, quartiles, max): " in printed
     assert "0 with a base or thigh contact (> 1 N in the ending step)" in printed
 
 
