@@ -257,10 +257,10 @@ class CommandCfg:
     heading_max_yaw_rate: float = 1.0
     """[rad/s] Bound of the heading-hold yaw-rate command."""
     lane_lookahead: float = 0.0
-    """[m] > 0 (with heading_stiffness > 0) turns the held heading toward the stairs' centreline (world y = 0):
-    the target becomes -atan2(y, lane_lookahead), the heading that points at the centreline this far ahead, so
-    a robot that drifted sideways is steered back, as an operator would; 0 holds world +x only (runs saved
-    before this field existed)."""
+    """[m] > 0 (with heading_stiffness > 0) turns the held heading toward the stairs' centreline (y = 0 of
+    each world's frame): the target becomes -atan2(y, lane_lookahead), the heading that points at the
+    centreline this far ahead, so a robot that drifted sideways is steered back, as an operator would; 0 holds
+    world +x only (runs saved before this field existed)."""
     curriculum: bool = False
     """Widen lin_vel_x_range by curriculum_step on both sides when tracking reaches the threshold."""
     curriculum_threshold: float = 0.8

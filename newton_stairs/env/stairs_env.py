@@ -9,7 +9,7 @@ One control step (all on the env's device, no host synchronisation; captured as 
     rewards (named weighted terms), metrics, falls, NaN check, dones, bookkeeping    kernels/rewards, metrics, resets
     snapshot finished episodes, curricula (terrain level, command range)             kernels/episode, curriculum
     reset finished worlds: stair boxes of the new level, joint state, commands       kernels/stairs_layout, resets
-    heading-hold yaw-rate command (``commands.heading_stiffness > 0``)               kernels/commands
+    heading-hold yaw-rate command, lane keeping (``commands.heading_stiffness > 0``) kernels/commands
     observation groups (policy, critic, contact, teacher, bc_weight)                 kernels/observations
 
 The torch tensors returned (observations, rewards, dones, time-outs) are ``wp.to_torch`` views of the
