@@ -10,7 +10,7 @@
 # checkpoint's mean-action success moving by 20-55 points between it. 999 and 1499, so one checkpoint per seed does
 # not measure a method; the iteration-999 rows of the two seeds give eval's per-method mean over seeds.
 # SPREAD_LANE=2 (a third call, with SPREAD_ONLY=1 to skip the pipeline) evaluates the same checkpoints and seed 0's
-# it. 1499 (12-20d) with the heading hold's lane keeping 2 m ahead (--lane-lookahead, added 12-21), into
+# it. 1499 (12-20d) with the heading hold's lane keeping 2 m ahead (--lane-lookahead, added in 12-20e), into
 # $OUT/eval_spread_lane2: 12-20d's probes found the falls on the landing were drifts into a side wall, which the
 # heading hold alone does not steer back from.
 # Slim the tree first:
