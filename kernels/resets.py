@@ -19,6 +19,13 @@
 - ``apply_pushes``: domain randomisation by pushes: every ``interval`` control steps of a world's episode
   (``episode_length % interval == 0`` and ``> 0``) U(-v, v) [m/s] is added to the base's linear velocity x
   and y (world frame). A NaN velocity stays NaN (``metrics.detect_nonfinite`` resets the world).
+- ``solver_world_mask``: the env's int32 reset mask as the ``(world_count + 1,)`` bool world mask that
+  Newton's ``SolverMuJoCo.reset`` takes (entry ``w`` is ``mask[w] != 0``; the last entry, Newton's global
+  world -1, is False), so that the reset worlds' MuJoCo warm start and actuator buffers are cleared with
+  their state. The solver warm-starts each step's constraint solve from the previous step's accelerations;
+  a world reset without clearing it starts from the accelerations of whatever it was doing before, and
+  with the iteration-limited solve the next steps depend on that (evaluating one policy after another
+  then gave the second different episodes than evaluating it alone).
 - ``advance_seed``: ``seed[0] += 1`` on device (wrapping to 0 after int32 max, i.e. never in practice), so
   a captured graph that ends with it draws fresh numbers at every replay.
 
@@ -186,6 +193,24 @@ def advance_seed_kernel(
         seed[0] = value + 1
 
 
+@wp.kernel(enable_backward=False)
+def solver_world_mask_kernel(
+    # inputs
+    mask: wp.array[wp.int32],
+    # outputs
+    world_mask: wp.array[wp.bool],
+):
+    """``world_mask[w] = mask[w] != 0`` for every world, ``world_mask[world_count] = False``.
+
+    Launch with dim=(world_count + 1,). mask: (world_count,); world_mask: (world_count + 1,).
+    """
+    w = wp.tid()
+    if w < mask.shape[0]:
+        world_mask[w] = mask[w] != 0
+    else:
+        world_mask[w] = False
+
+
 def _check_range(name: str, value: Sequence[float]) -> tuple[float, float]:
     """A (lo, hi) pair of finite floats with lo <= hi (lo == hi gives that constant)."""
     try:
@@ -350,6 +375,17 @@ def apply_pushes(
         outputs=[body_qd_base],
         device=device,
     )
+
+
+def solver_world_mask(mask: wp.array, world_mask: wp.array) -> None:
+    """The reset mask as Newton's solver-reset world mask (no host synchronisation; capturable).
+
+    mask: ``wp.array[wp.int32]`` (world_count,), 0/1 (nonzero: reset). world_mask: ``wp.array[wp.bool]``
+    (world_count + 1,), written; its last entry (Newton's global world -1) is always False.
+    """
+    (world_count,) = check_array("mask", mask, wp.int32, (None,))
+    check_array("world_mask", world_mask, wp.bool, (world_count + 1,), mask.device)
+    wp.launch(solver_world_mask_kernel, dim=world_count + 1, inputs=[mask], outputs=[world_mask], device=mask.device)
 
 
 def advance_seed(seed: wp.array) -> None:

@@ -166,6 +166,7 @@ class StairsEnv(VecEnv):
         self.episode_length = zeros(n, wp.int32)
         self.time_outs, self.terminated = zeros(n), zeros(n)  # 0/1 float, as rsl-rl multiplies with them
         self.reset_mask = zeros(n, wp.int32)
+        self.solver_reset_mask = zeros(n + 1, wp.bool)  # reset_mask as SolverMuJoCo.reset's world mask
         self.nan_resets, self.diverged_resets = zeros(1, wp.int32), zeros(1, wp.int32)
         self.fallen, self.nonfinite = zeros(n, wp.int32), zeros(n, wp.int32)
         self.climbed, self.fell_after_climb, self.success = (zeros(n, wp.int32) for _ in range(3))
@@ -555,6 +556,11 @@ class StairsEnv(VecEnv):
         )  # fmt: skip
         state = self.scene.state_0
         newton.eval_fk(model, state.joint_q, state.joint_qd, state)
+        # the reset worlds' MuJoCo warm start (and actuator buffers) go too: the iteration-limited solve would
+        # start their next steps from the accelerations of the episode that ended (flags=0: the joint state
+        # just written stays)
+        resets.solver_world_mask(self.reset_mask, self.solver_reset_mask)
+        self.scene.solver.reset(state, world_mask=self.solver_reset_mask, flags=0)
         c = cfg.commands
         if c.heading_stiffness > 0:  # every world, reset or not: the heading error of the pose just observed
             commands.compute_heading_commands(
@@ -568,6 +574,8 @@ class StairsEnv(VecEnv):
             mask=self.reset_mask, feet_air_time=self.feet_air_time, last_actions=self.last_actions,
             last_joint_qd=self.last_joint_vel, episode_sums=self.episode_sums,
         )  # fmt: skip
+        # the observed last action (``applied``) starts at 0 too, not at the ended episode's last action
+        rewards.reset_reward_state(mask=self.reset_mask, last_actions=self.applied)
         metrics.reset_episode_metrics(
             self.base_pose, self.reset_mask, self.x_start, self.energy_signed, self.energy_positive,
             self.climbed, self.fell_after_climb, self.success,

@@ -397,6 +397,35 @@ def test_nan_world_is_reset_and_counted(envs):
     for value in obs.values():
         assert torch.isfinite(value).all()
     assert torch.isfinite(world_view(env, env.scene.state_0.joint_qd)).all()
+    # the NaN world's solver warm start is cleared with its state, so it cannot poison the next step
+    warm = env.scene.solver.mjw_data.qacc_warmstart.numpy()
+    assert not warm[1].any() and np.isfinite(warm).all() and warm[[0, 2]].any()
+
+
+def test_a_reset_leaves_nothing_of_the_episode_before(envs):
+    """After env.reset(seed) an obs-dependent deterministic policy replays the same observations bit for bit,
+    whatever ran before: the observed last action starts at 0 (not the ended episode's last action) and the
+    solver's warm start is cleared. Before, evaluating one policy after another gave the second one other
+    episodes than evaluating it alone."""
+    env = envs["wheeled-stairs"]
+    weights = torch.randn(env.layouts["policy"].obs_dim, env.num_actions, generator=torch.Generator().manual_seed(0))
+
+    def replay():
+        obs, seen = env.reset(seed=5), []
+        assert not obs["policy"][:, env.layouts["policy"].slice("last_actions")].any()
+        for _ in range(40):
+            seen.append(obs["policy"].clone())
+            obs, *_ = env.step(torch.tanh(obs["policy"] @ weights))
+        return torch.stack(seen)
+
+    first = replay()
+    gen = torch.Generator().manual_seed(1)
+    for _ in range(25):  # another "policy" in between
+        env.step(2.0 * torch.randn(env.num_envs, env.num_actions, generator=gen))
+    assert env.scene.solver.mjw_data.qacc_warmstart.numpy().any()
+    assert torch.equal(replay(), first)
+    env.reset()
+    assert not env.scene.solver.mjw_data.qacc_warmstart.numpy().any()
 
 
 def test_diverged_world_is_reset_counted_and_earns_nothing(envs):

@@ -11,7 +11,7 @@ import warp as wp
 from warp_rng_ref import WarpRng
 
 from newton_stairs.kernels._rng import STREAM_PUSH, STREAM_RESET
-from newton_stairs.kernels.resets import advance_seed, apply_pushes, compute_dones, reset_worlds
+from newton_stairs.kernels.resets import advance_seed, apply_pushes, compute_dones, reset_worlds, solver_world_mask
 
 pytestmark = pytest.mark.usefixtures("warp_mode")
 
@@ -436,6 +436,30 @@ def test_advance_seed(device):
         advance_seed(wp.zeros(2, dtype=wp.int32, device=device))
     with pytest.raises(ValueError, match="^seed: expected a wp.array"):
         advance_seed(np.zeros(1, np.int32))
+
+
+@pytest.mark.parametrize("world_count", (0, *WORLD_COUNTS))
+def test_solver_world_mask_matches_reference(device, world_count):
+    """Entry w is mask[w] != 0 (any nonzero int resets), the extra last entry (Newton's global world -1) is
+    False; every entry is written, whatever the output held before."""
+    rng = np.random.default_rng(world_count)
+    mask_np = rng.integers(-2, 3, world_count).astype(np.int32)
+    mask = wp.array(mask_np, dtype=wp.int32, device=device)
+    out = wp.array(np.ones(world_count + 1, bool), dtype=wp.bool, device=device)
+    solver_world_mask(mask, out)
+    np.testing.assert_array_equal(out.numpy(), np.append(mask_np != 0, False))
+    solver_world_mask(wp.zeros(world_count, dtype=wp.int32, device=device), out)
+    assert not out.numpy().any()
+
+
+def test_solver_world_mask_validation(device):
+    mask = wp.zeros(4, dtype=wp.int32, device=device)
+    with pytest.raises(ValueError, match=r"^world_mask: expected shape \(5,\), got \(4,\)"):
+        solver_world_mask(mask, wp.zeros(4, dtype=wp.bool, device=device))
+    with pytest.raises(ValueError, match="^world_mask: expected dtype bool, got int32"):
+        solver_world_mask(mask, wp.zeros(5, dtype=wp.int32, device=device))
+    with pytest.raises(ValueError, match="^mask: expected dtype int32, got float32"):
+        solver_world_mask(wp.zeros(4, dtype=wp.float32, device=device), wp.zeros(5, dtype=wp.bool, device=device))
 
 
 def test_captured_step_replays_fresh_randomness(device, npref):
