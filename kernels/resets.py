@@ -24,8 +24,9 @@
   world -1, is False), so that the reset worlds' MuJoCo warm start and actuator buffers are cleared with
   their state. The solver warm-starts each step's constraint solve from the previous step's accelerations;
   a world reset without clearing it starts from the accelerations of whatever it was doing before, and
-  with the iteration-limited solve the next steps depend on that (evaluating one policy after another
-  then gave the second different episodes than evaluating it alone).
+  with the iteration-limited solve the next steps depend on that (a NaN world kept a NaN warm start; with
+  the observed last action, which the env now also clears, it made a policy evaluated after another draw
+  other episodes than evaluated alone).
 - ``advance_seed``: ``seed[0] += 1`` on device (wrapping to 0 after int32 max, i.e. never in practice), so
   a captured graph that ends with it draws fresh numbers at every replay.
 
