@@ -574,8 +574,6 @@ class StairsEnv(VecEnv):
             mask=self.reset_mask, feet_air_time=self.feet_air_time, last_actions=self.last_actions,
             last_joint_qd=self.last_joint_vel, episode_sums=self.episode_sums,
         )  # fmt: skip
-        # the observed last action (``applied``) starts at 0 too, not at the ended episode's last action
-        rewards.reset_reward_state(mask=self.reset_mask, last_actions=self.applied)
         metrics.reset_episode_metrics(
             self.base_pose, self.reset_mask, self.x_start, self.energy_signed, self.energy_positive,
             self.climbed, self.fell_after_climb, self.success,
@@ -606,7 +604,8 @@ class StairsEnv(VecEnv):
                     joint_pos=self.joint_pos[:, :legs],
                     joint_default_pos=self.joint_default[:, :legs],
                     joint_vel=self.joint_vel[:, :legs] if teacher else self.joint_vel,
-                    last_actions=self.applied[:, :legs] if name == "teacher" else self.applied,
+                    # the step's applied action, copied by update_reward_state and zeroed in a reset world
+                    last_actions=self.last_actions[:, :legs] if name == "teacher" else self.last_actions,
                     height_scan=self.policy_scan,
                 )
             observations.compute_observations(

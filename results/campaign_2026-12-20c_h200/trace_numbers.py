@@ -12,7 +12,6 @@ its gate trace's run of each algo (whatever its seed) is read, and a probe it la
 import json
 import sys
 from pathlib import Path
-from statistics import median
 
 import numpy as np
 
@@ -59,13 +58,9 @@ def probes() -> None:
             fell = [h for h, e in zip(heading, early, strict=True) if e]
             others = [h for h, e in zip(heading, early, strict=True) if not e]
             print(
-                f"  largest |heading| [rad], median: ended early {_median(fell)} ({len(fell)}),"
-                f" the others {_median(others)} ({len(others)})"
+                f"  largest |heading| [rad], median: ended early {_fmt(np.array(fell), np.median, '.2f')}"
+                f" ({len(fell)}), the others {_fmt(np.array(others), np.median, '.2f')} ({len(others)})"
             )
-
-
-def _median(values: list[float]) -> str:
-    return f"{median(values):.2f}" if values else "-"
 
 
 if __name__ == "__main__":
