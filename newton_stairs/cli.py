@@ -126,6 +126,7 @@ def train_cmd(
     nproc_per_node: int | None = None,
     command_frame: Literal["base", "world"] | None = None,
     heading_stiffness: float | None = None,
+    lane_lookahead: float | None = None,
     train_num_steps: tuple[int, ...] | None = None,
     train_num_steps_per_world: bool = False,
     train_riser_range: tuple[float, float] | None = None,
@@ -156,6 +157,8 @@ def train_cmd(
             (world). base continues a run trained before the world frame existed in its frame.
         heading_stiffness: Heading hold [1/s]: each control step the yaw-rate command becomes clip(k * heading
             error to the stairs' +x, +-1 rad/s) (legged_gym uses 0.5); default the task's (0: off).
+        lane_lookahead: Lane keeping [m]: the heading hold steers toward the stairs' centreline this far ahead,
+            as eval --lane-lookahead does; needs --heading-stiffness > 0; default the task's (0: off).
         train_num_steps: Risers of the training staircase; default the task's 5. 1 trains on single steps;
             several counts (1 2 5) are drawn anew at each world's reset.
         train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
@@ -199,11 +202,12 @@ def train_cmd(
     env_cfg = env_cfg_for(cfg)
     frame = env_cfg.commands.frame if command_frame is None else command_frame
     stiffness = env_cfg.commands.heading_stiffness if heading_stiffness is None else heading_stiffness
-    check_training_variant(frame, stiffness, train_num_steps, train_num_steps_per_world, train_riser_range)
+    lane = env_cfg.commands.lane_lookahead if lane_lookahead is None else lane_lookahead
+    check_training_variant(frame, stiffness, train_num_steps, train_num_steps_per_world, train_riser_range, lane)
     check_gates(gate_tau_up, gate_tau_down)
     gated = "gate_tau_up" if gate_tau_up else "gate_tau_down" if gate_tau_down else None
     check(gated is None or task != "biped-stairs", str(gated), "needs a wheeled task")
-    env_cfg = with_commands(env_cfg, frame, stiffness)
+    env_cfg = with_commands(env_cfg, frame, stiffness, lane)
     env_cfg = with_training_stairs(env_cfg, train_num_steps, train_num_steps_per_world, train_riser_range)
     run = train(cfg, env_cfg=with_gates(env_cfg, gate_tau_up, gate_tau_down))
     print(f"run folder: {run}")
@@ -502,6 +506,7 @@ def reproduce_contact_guided_cmd(
     jobs: int = 1,
     command_frame: Literal["base", "world"] = "world",
     heading_stiffness: float = 0.0,
+    lane_lookahead: float = 0.0,
     train_num_steps: tuple[int, ...] | None = None,
     train_num_steps_per_world: bool = False,
     train_riser_range: tuple[float, float] | None = None,
@@ -534,6 +539,9 @@ def reproduce_contact_guided_cmd(
             to continue a run trained before the world frame existed (the 12-16b teacher) in its frame.
         heading_stiffness: Heading hold [1/s] of every training run: each control step the yaw-rate command
             becomes clip(k * heading error to the stairs' +x, +-1 rad/s) (legged_gym uses 0.5); 0: off.
+        lane_lookahead: Lane keeping [m] of every training run: the heading hold steers toward the stairs'
+            centreline this far ahead; needs --heading-stiffness > 0; 0: off. The evaluation keeps it (the
+            runs' config.json); eval --lane-lookahead 0 measures without it.
         train_num_steps: Risers of every training staircase, teacher and students alike; default the preset's 5.
             Several counts (1 2 5) are drawn anew at each world's reset. The evaluation keeps five risers.
         train_num_steps_per_world: With several --train-num-steps: each world keeps one count for the whole run
@@ -565,6 +573,7 @@ def reproduce_contact_guided_cmd(
         jobs=jobs,
         command_frame=command_frame,
         heading_stiffness=heading_stiffness,
+        lane_lookahead=lane_lookahead,
         train_num_steps=train_num_steps,
         train_num_steps_per_world=train_num_steps_per_world,
         train_riser_range=train_riser_range,

@@ -284,9 +284,10 @@ def check_training_variant(
     train_num_steps: tuple[int, ...] | None,
     per_world: bool,
     riser_range: tuple[float, float] | None = None,
+    lane_lookahead: float = 0.0,
 ) -> None:
-    """The pipelines' --command-frame, --heading-stiffness, --train-num-steps, --train-num-steps-per-world and
-    --train-riser-range; a ConfigError names the flag."""
+    """The pipelines' --command-frame, --heading-stiffness, --lane-lookahead, --train-num-steps,
+    --train-num-steps-per-world and --train-riser-range; a ConfigError names the flag."""
     lo, hi = RISER_HEIGHT_RANGE
     check(
         riser_range is None
@@ -318,12 +319,28 @@ def check_training_variant(
         "heading_stiffness",
         f"must be >= 0 (0: off), got {heading_stiffness}",
     )
+    check(
+        math.isfinite(lane_lookahead) and lane_lookahead >= 0,
+        "lane_lookahead",
+        f"must be >= 0 m (0: off), got {lane_lookahead}",
+    )
+    check(
+        lane_lookahead == 0 or heading_stiffness > 0,
+        "lane_lookahead",
+        f"needs --heading-stiffness > 0 (lane keeping steers the held heading), got {heading_stiffness}",
+    )
     check(command_frame in ("base", "world"), "command_frame", f"must be 'base' or 'world', got {command_frame!r}")
 
 
-def with_commands(env_cfg: EnvCfg, command_frame: str, heading_stiffness: float) -> EnvCfg:
-    """``env_cfg`` tracking its velocity command in ``command_frame``, with the heading hold (0: off)."""
-    commands = dataclasses.replace(env_cfg.commands, frame=command_frame, heading_stiffness=heading_stiffness)
+def with_commands(
+    env_cfg: EnvCfg, command_frame: str, heading_stiffness: float, lane_lookahead: float | None = None
+) -> EnvCfg:
+    """``env_cfg`` tracking its velocity command in ``command_frame``, with the heading hold (0: off) and lane
+    keeping ``lane_lookahead`` m ahead (0: off; None: ``env_cfg``'s)."""
+    lane = env_cfg.commands.lane_lookahead if lane_lookahead is None else lane_lookahead
+    commands = dataclasses.replace(
+        env_cfg.commands, frame=command_frame, heading_stiffness=heading_stiffness, lane_lookahead=lane
+    )
     return dataclasses.replace(env_cfg, commands=commands)
 
 
@@ -398,6 +415,10 @@ class ReproduceCfg:
     heading_stiffness: float = 0.0
     """[1/s] Heading hold of every training run's yaw-rate command (``CommandCfg.heading_stiffness``); 0: off
     (the preset's). A run's evaluation takes it, and the frame, from the run's config.json."""
+    lane_lookahead: float = 0.0
+    """[m] Lane keeping of every training run's heading hold (``CommandCfg.lane_lookahead``): the held heading
+    points at the stairs' centreline this far ahead; 0: off (the preset's). Needs heading_stiffness > 0. A run's
+    evaluation takes it from the run's config.json too (``eval --lane-lookahead 0`` measures without it)."""
     train_num_steps: tuple[int, ...] | None = None
     """Risers of every training run's staircase, teacher and students alike (``TerrainCfg.num_steps``), the
     landing lengthened to last the episode; None: the preset's five. Several counts, e.g. (1, 2, 5), are drawn
@@ -421,6 +442,7 @@ class ReproduceCfg:
             self.train_num_steps,
             self.train_num_steps_per_world,
             self.train_riser_range,
+            self.lane_lookahead,
         )
         check_gates(self.gate_tau_up, self.gate_tau_down)
         check(
@@ -518,11 +540,12 @@ def _variant_env(cfg: ReproduceCfg, task: str, seed: int) -> EnvCfg | None:
     task only); None (the task preset's, as the runner builds it) when the variant is the default, so such runs
     stay as they were before it existed."""
     gates = (cfg.gate_tau_up, cfg.gate_tau_down) if task == "wheeled-stairs" else (None, None)
-    variant = (cfg.command_frame, cfg.heading_stiffness, cfg.train_num_steps, cfg.train_riser_range, *gates)
-    if variant == ("world", 0.0, None, None, None, None):
+    commands = (cfg.command_frame, cfg.heading_stiffness, cfg.lane_lookahead)
+    variant = (*commands, cfg.train_num_steps, cfg.train_riser_range, *gates)
+    if variant == ("world", 0.0, 0.0, None, None, None, None):
         return None
     env_cfg = dataclasses.replace(TASKS[task](), num_envs=cfg.num_envs, seed=seed)
-    env_cfg = with_commands(env_cfg, cfg.command_frame, cfg.heading_stiffness)
+    env_cfg = with_commands(env_cfg, *commands)
     env_cfg = with_training_stairs(env_cfg, cfg.train_num_steps, cfg.train_num_steps_per_world, cfg.train_riser_range)
     return with_gates(env_cfg, *gates)
 

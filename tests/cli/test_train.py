@@ -34,17 +34,18 @@ def test_teacher_train_writes_checkpoints_and_config(teacher_run):
 
 
 def test_training_variant_flags_reach_the_run(tmp_path):
-    """--command-frame base --heading-stiffness 0.5 --train-num-steps 1 2 --train-num-steps-per-world: the run
-    trains in the base frame with the heading hold, on one or two risers kept per world, on a landing that lasts
-    a 20 s episode at 1 m/s (20 m - 1.5 m to the riser + 1 m); --train-num-steps 1 alone keeps the task's
-    commands; --train-riser-range 0.02 0.2 the curriculum's risers."""
+    """--command-frame base --heading-stiffness 0.5 --lane-lookahead 2 --train-num-steps 1 2
+    --train-num-steps-per-world: the run trains in the base frame with the heading hold and lane keeping, on one
+    or two risers kept per world, on a landing that lasts a 20 s episode at 1 m/s (20 m - 1.5 m to the riser +
+    1 m); --train-num-steps 1 alone keeps the task's commands; --train-riser-range 0.02 0.2 the curriculum's
+    risers."""
     run = tmp_path / "teacher"
-    flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", "1", "2"]
-    assert (
-        main(["train", "--algo", "teacher", "--run-dir", str(run), *SMALL, *flags, "--train-num-steps-per-world"]) == 0
-    )
+    flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--lane-lookahead", "2"]
+    flags += ["--train-num-steps", "1", "2", "--train-num-steps-per-world"]
+    assert main(["train", "--algo", "teacher", "--run-dir", str(run), *SMALL, *flags]) == 0
     env = json.loads((run / "config.json").read_text())["env"]
-    assert (env["commands"]["frame"], env["commands"]["heading_stiffness"]) == ("base", 0.5)
+    commands = env["commands"]
+    assert (commands["frame"], commands["heading_stiffness"], commands["lane_lookahead"]) == ("base", 0.5, 2.0)
     terrain = env["terrain"]
     assert (terrain["num_steps_choices"], terrain["num_steps_per_world"], terrain["top_length"]) == ([1, 2], True, 19.5)
     single = tmp_path / "single"
@@ -53,6 +54,7 @@ def test_training_variant_flags_reach_the_run(tmp_path):
     assert main(["train", "--algo", "teacher", "--run-dir", str(single), *SMALL, *flags]) == 0
     env = json.loads((single / "config.json").read_text())["env"]
     assert (env["commands"]["frame"], env["commands"]["heading_stiffness"]) == ("world", 0.0)
+    assert env["commands"]["lane_lookahead"] == 0.0
     assert (env["terrain"]["num_steps"], env["terrain"]["num_steps_choices"]) == (1, [])
     assert env["terrain"]["riser_range"] == [0.02, 0.2]  # a first rung under the seeds' 5 cm
 
@@ -300,6 +302,11 @@ def test_wheel_max_noise_std_bounds_the_wheel_std_on_start_and_resume(tmp_path, 
         (["train", "--algo-cfg.lambda-bc", "-1"], "error: --algo-cfg.lambda-bc must be >= 0, got -1.0"),
         (["train", "--algo-cfg.wheel-init-noise-std", "0"], "error: --algo-cfg.wheel-init-noise-std must be > 0"),
         (["train", "--heading-stiffness", "-1"], "error: --heading-stiffness must be >= 0 (0: off), got -1.0"),
+        (["train", "--lane-lookahead", "2"], "error: --lane-lookahead needs --heading-stiffness > 0"),
+        (
+            ["train", "--heading-stiffness", "0.5", "--lane-lookahead", "-1"],
+            "error: --lane-lookahead must be >= 0 m (0: off), got -1.0",
+        ),
         (["train", "--train-num-steps", "0"], "error: --train-num-steps must be riser counts >= 1"),
         (["train", "--train-num-steps-per-world"], "error: --train-num-steps-per-world needs two or more"),
         (

@@ -68,20 +68,22 @@ def test_reproduce_runs_every_stage_and_writes_the_report(reproduced):
 
 
 def test_reproduce_training_variant_reaches_every_run(tmp_path, capsys):
-    """--command-frame base --heading-stiffness 0.5 --train-num-steps 1 3 --train-num-steps-per-world train the
-    teacher and every student in the base frame with the heading hold, on one or three risers kept per world,
-    the landing long enough for a 20 s episode at 1 m/s (20 m - 1.5 m to the riser + 1 m); the students' teacher
-    reads its command in the base frame too; the evaluation keeps its five-riser staircase and its heights.
+    """--command-frame base --heading-stiffness 0.5 --lane-lookahead 2 --train-num-steps 1 3
+    --train-num-steps-per-world train the teacher and every student in the base frame with the heading hold and
+    lane keeping, on one or three risers kept per world, the landing long enough for a 20 s episode at 1 m/s
+    (20 m - 1.5 m to the riser + 1 m); the students' teacher reads its command in the base frame too; the
+    evaluation keeps its five-riser staircase and its heights, and the runs' lane keeping.
     --gate-tau-down 0.1 0.4 reaches the students' runs; the teacher keeps the preset's ramp. --train-riser-range
     0.02 0.15 sets every run's curriculum risers."""
     argv = ["reproduce", "contact-guided", "--root", str(tmp_path), "--seeds", "0", "--riser-heights", "0.05"]
     flags = ["--command-frame", "base", "--heading-stiffness", "0.5", "--train-num-steps", "1", "3"]
-    flags += ["--gate-tau-down", "0.1", "0.4", "--train-riser-range", "0.02", "0.15"]
+    flags += ["--gate-tau-down", "0.1", "0.4", "--train-riser-range", "0.02", "0.15", "--lane-lookahead", "2"]
     assert main([*argv, *TINY, *flags, "--train-num-steps-per-world"]) == 0
     assert _statuses(capsys.readouterr().out) == dict.fromkeys(STAGES, "ran")
     for run in ("teacher", "ppo/seed0", "ppo-bc/seed0", "gated-ppo-bc/seed0"):
         env = json.loads((tmp_path / run / "config.json").read_text())["env"]
-        assert (env["commands"]["frame"], env["commands"]["heading_stiffness"]) == ("base", 0.5), run
+        commands = env["commands"]
+        assert (commands["frame"], commands["heading_stiffness"], commands["lane_lookahead"]) == ("base", 0.5, 2.0)
         terrain = env["terrain"]
         assert (terrain["num_steps_choices"], terrain["num_steps_per_world"], terrain["top_length"]) == (
             [1, 3],
@@ -94,6 +96,7 @@ def test_reproduce_training_variant_reaches_every_run(tmp_path, capsys):
         assert env["gates"] == {"tau_up": [0.3, 1.0], "tau_down": [0.6, 1.5] if run == "teacher" else [0.1, 0.4]}
     results = json.loads((tmp_path / "eval" / "eval.json").read_text())["results"]
     assert all(r["settings"]["num_steps"] == 5 and [h["riser_height"] for h in r["heights"]] == [0.05] for r in results)
+    assert all(r["settings"]["lane_lookahead"] == 2.0 for r in results)
 
 
 def test_second_invocation_skips_every_stage(reproduced):
@@ -347,6 +350,8 @@ def test_sweep_jobs_trains_every_px_before_measuring(tmp_path, capsys):
             "--train-num-steps-per-world",
         ),
         (["reproduce", "contact-guided", "--heading-stiffness", "nan"], "--heading-stiffness"),
+        (["reproduce", "contact-guided", "--lane-lookahead", "2"], "--lane-lookahead"),
+        (["reproduce", "contact-guided", "--heading-stiffness", "0.5", "--lane-lookahead", "inf"], "--lane-lookahead"),
         (["reproduce", "contact-guided", "--train-num-steps", "1", "0"], "--train-num-steps"),
         (["reproduce", "contact-guided", "--train-num-steps-per-world"], "--train-num-steps-per-world"),
         (["reproduce", "contact-guided", "--gate-tau-up", "-0.1", "1"], "--gate-tau-up"),
