@@ -9,7 +9,7 @@
 # perception` on the returned runs (it skips their finished training); EPISODES only sizes the pipeline's own probes
 # if a call reaches them.
 # Slim the tree first (no checkpoint needed):
-#   bash tools/gpu_slim_tree.sh out results/campaign_2026-12-23c/gpu_call_sweep.sh && bash tools/gpu_bundle_recut.sh
+#   bash tools/gpu_slim_tree.sh out results/campaign_2026-12-23c_h200/gpu_call_sweep.sh && bash tools/gpu_bundle_recut.sh
 NEWTON_STAIRS_COMMIT=${NEWTON_STAIRS_COMMIT:?} GPU_CAMPAIGN_SECONDS=${GPU_CAMPAIGN_SECONDS:-540} SAVE_INTERVAL=25 \
   PK_JOBS=${PK_JOBS:-6} \
   PK_EXTRA="--px ${PX:-0 0.25 0.5 0.75 1.0 1.25} --algo-cfg.entropy-coef 0.01 --algo-cfg.no-symmetry --command-frame base --heading-stiffness 0.5 --train-num-steps 1 2 5 --train-num-steps-per-world --train-riser-range 0.02 0.30" \
